@@ -1,0 +1,294 @@
+/*
+ * wetbed plugin ABI — the ONLY contract between the kernel and a plugin library.
+ *
+ * Rules (design.md §3):
+ *  - Only C crosses this boundary: plain structs, function pointers, `const char*` JSON
+ *    text and `double*` spans. No C++ type, exception, logger or allocator crosses it.
+ *  - A plugin library exports exactly two Boost.DLL aliases in the section "wetbed":
+ *      WB_STAMP_ALIAS  -> `const wb_abi_stamp`   (plain constant data: read before any
+ *                                                 plugin code is called)
+ *      WB_ENTRY_ALIAS  -> `const wb_plugin_desc* entry(void)`
+ *    The host checks the stamp's ABI major/minor and build fingerprint, and only then
+ *    calls the entry point. Use WB_DEFINE_PLUGIN in plugin_sdk.hpp instead of writing
+ *    these by hand.
+ *  - Compute calls are batched: one call per stage per batch of pairs (a few thousand),
+ *    never one call per pair. The per-pair body lives inside the plugin's own loop.
+ *  - Plugins write into kernel-owned output spans; they never keep pointers into a
+ *    batch after the call returns. Two threads may call the same instance at once on
+ *    disjoint batches: compute must not mutate instance state.
+ *
+ * Versioning: a change that breaks existing plugins bumps WB_ABI_MAJOR (the host refuses
+ * other majors); appending fields at the END of a struct that the host allocates bumps
+ * WB_ABI_MINOR (the host accepts plugins with minor <= its own).
+ */
+#ifndef WETBED_PLUGIN_ABI_H
+#define WETBED_PLUGIN_ABI_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define WB_ABI_MAJOR 1
+#define WB_ABI_MINOR 0
+
+/* Boost.DLL section and alias names (section names are limited to 8 characters). */
+#define WB_SECTION "wetbed"
+#define WB_STAMP_ALIAS "wetbed_abi_stamp"
+#define WB_ENTRY_ALIAS "wetbed_plugin_entry"
+
+/* ---- build fingerprint ------------------------------------------------------------
+ * Everything that must agree for two binaries to share plain C structs safely:
+ * architecture, pointer size, byte order, and (informational, since no C++ crosses)
+ * the compiler and C++ standard-library ABI. The host requires the fields marked
+ * "hard" to match exactly and reports the others when they differ.                    */
+#define WB_STR2_(x) #x
+#define WB_STR_(x) WB_STR2_(x)
+
+#if defined(__x86_64__)
+#define WB_FP_ARCH "x86_64"
+#elif defined(__aarch64__)
+#define WB_FP_ARCH "aarch64"
+#else
+#define WB_FP_ARCH "other"
+#endif
+
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+#define WB_FP_ENDIAN "be"
+#else
+#define WB_FP_ENDIAN "le"
+#endif
+
+#if defined(__clang__)
+#define WB_FP_COMPILER "clang-" WB_STR_(__clang_major__)
+#elif defined(__GNUC__)
+#define WB_FP_COMPILER "gcc-" WB_STR_(__GNUC__)
+#else
+#define WB_FP_COMPILER "unknown"
+#endif
+
+#if defined(_GLIBCXX_USE_CXX11_ABI)
+#define WB_FP_CXXABI "glibcxx11abi=" WB_STR_(_GLIBCXX_USE_CXX11_ABI)
+#else
+#define WB_FP_CXXABI "glibcxx11abi=na"
+#endif
+
+/* hard fields first, separated by ';' — the host compares the part before "|" exactly */
+#define WB_BUILD_FINGERPRINT                                                              \
+  "arch=" WB_FP_ARCH ";ptr=" WB_STR_(__SIZEOF_POINTER__) ";endian=" WB_FP_ENDIAN          \
+  ";double=" WB_STR_(__SIZEOF_DOUBLE__) "|compiler=" WB_FP_COMPILER ";" WB_FP_CXXABI
+
+typedef struct wb_abi_stamp {
+  uint32_t abi_major;
+  uint32_t abi_minor;
+  char fingerprint[160];
+} wb_abi_stamp;
+
+/* ---- errors and host services ------------------------------------------------------ */
+typedef struct wb_error {
+  char message[1024]; /* filled by the plugin when a call returns non-zero */
+} wb_error;
+
+enum wb_log_level { WB_LOG_DEBUG = 0, WB_LOG_INFO = 1, WB_LOG_WARN = 2, WB_LOG_ERROR = 3 };
+
+typedef struct wb_host {
+  void *ctx;
+  /* log a message through the host's logger (one logger for the whole process) */
+  void (*log)(void *ctx, int level, const char *message);
+  /* write a whole file atomically (temp + rename) below the run's output folder;
+   * returns 0 on success, otherwise fills err. relpath may contain sub-folders. */
+  int (*write_file)(void *ctx, const char *relpath, const void *data, size_t size,
+                    wb_error *err);
+  /* append to a file below the output folder that is published atomically when the run
+   * ends (CSV time series written as they grow). Returns 0 on success. */
+  int (*append_file)(void *ctx, const char *relpath, const void *data, size_t size,
+                     wb_error *err);
+  /* the run's output folder (absolute), or "" for evaluation without a run */
+  const char *output_dir;
+} wb_host;
+
+/* ---- stages -------------------------------------------------------------------------
+ * Pair stages run in this order for every active pair, particle–particle and
+ * particle–wall alike (a wall is a pseudo-particle going through the same code).       */
+typedef enum wb_stage {
+  WB_STAGE_CONTACT_NORMAL = 1,
+  WB_STAGE_COHESION = 2,
+  WB_STAGE_CONTACT_TANGENTIAL = 3,
+  WB_STAGE_ROLLING = 4,
+  WB_STAGE_DRAG = 10,     /* per-particle stage, gas-phase issue */
+  WB_STAGE_ANALYSIS = 20  /* diagnostics and writers */
+} wb_stage;
+
+/* Optional per-pair inputs a model may declare in `fields_read`. The host computes a
+ * field only if some loaded model declared it (absent physics costs nothing).           */
+enum wb_field_bits {
+  WB_FIELD_ROLLING_VELOCITY = 1u << 0, /* wrx/wry/wrz: omega_i - omega_j             */
+  WB_FIELD_LIQUID = 1u << 1            /* liquid_i/liquid_j (liquid-bridge issue)     */
+};
+
+/* ---- parameter schema ---------------------------------------------------------------
+ * The host validates a model's JSON parameters against this table before create is
+ * called: types, ranges, choices, required keys, unknown keys ("did you mean").         */
+typedef enum wb_param_type {
+  WB_PARAM_NUMBER = 0,
+  WB_PARAM_INTEGER = 1,
+  WB_PARAM_BOOL = 2,
+  WB_PARAM_STRING = 3,       /* `choices` lists the allowed values, '|' separated, or NULL */
+  WB_PARAM_NUMBER_LIST = 4,  /* array of numbers, each within [min, max]              */
+  WB_PARAM_INTEGER_LIST = 5
+} wb_param_type;
+
+typedef struct wb_param {
+  const char *name;
+  wb_param_type type;
+  const char *unit;         /* SI unit ("N/m", "1", "deg", "s"); "" if dimensionless text */
+  double min, max;          /* inclusive bounds unless *_exclusive; use +-HUGE_VAL for none */
+  int min_exclusive, max_exclusive;
+  int required;             /* 1: no default, the scene must give it                       */
+  const char *default_json; /* JSON text of the default, or NULL when required            */
+  const char *choices;      /* for WB_PARAM_STRING                                         */
+  const char *doc;          /* one or two sentences: meaning, source, convention          */
+} wb_param;
+
+/* An accuracy knob: a parameter that trades accuracy for time, for the cost studies.    */
+typedef struct wb_knob {
+  const char *param; /* name of the parameter (or scene path for kernel knobs)          */
+  const char *doc;   /* what it trades                                                  */
+} wb_knob;
+
+/* ---- pair batch ---------------------------------------------------------------------
+ * Structure of arrays over n active pairs. Conventions (design.md §5):
+ *   n = unit normal from i to j (for a wall: from the particle towards the wall)
+ *   gap = surface-to-surface distance, < 0 in overlap (overlap delta = -gap)
+ *   vn  = (v_i - v_j) . n, > 0 when approaching
+ *   vt  = tangential part of the relative velocity of i's contact point w.r.t. j's:
+ *         v_rel = v_i - v_j + (R_i w_i + R_j w_j) x n,  vt = v_rel - (v_rel . n) n
+ *   r_eff = R_i R_j / (R_i + R_j) (R_i for a wall), m_eff likewise (m_i for a wall).
+ * Outputs are ADDED to by the stages in order (normal, cohesion, tangential, rolling):
+ *   fn  > 0 repulsive; the force on i is  -fn n + ft,  on j the opposite.
+ *   ft  tangential force on i; the host applies torque R_i n x ft on i, R_j n x ft on j.
+ *   tq  extra torque on i (rolling resistance); the host applies -tq on j.
+ *   e_elastic (may be NULL): stored elastic energy of the pair, for energy diagnostics.
+ * History: `hist` points at this model's slots for pair 0; pair k's slots start at
+ * hist + k * hist_stride. Slots are zero for a pair that just became active, and the
+ * host clears them when a pair leaves the model's interaction range.                   */
+typedef struct wb_pair_batch {
+  size_t n;
+  int is_wall;  /* 1: j indexes walls, not particles                                     */
+  double dt;    /* DEM time step (s)                                                       */
+  const uint32_t *i, *j;
+  const double *gap;
+  const double *nx, *ny, *nz;
+  const double *vn;
+  const double *vtx, *vty, *vtz;
+  const double *wrx, *wry, *wrz;   /* NULL unless WB_FIELD_ROLLING_VELOCITY              */
+  const double *rad_i, *rad_j;     /* radii; rad_j is 0 for a wall                        */
+  const double *r_eff, *m_eff;
+  const double *liquid_i, *liquid_j; /* NULL unless WB_FIELD_LIQUID                      */
+  /* wall batches: per-wall friction override indexed by j (NaN = model's wall value);
+   * NULL for particle batches                                                           */
+  const double *wall_friction;
+  double *hist;
+  size_t hist_stride;
+  double *fn;
+  double *ftx, *fty, *ftz;
+  double *tqx, *tqy, *tqz;
+  double *e_elastic;
+} wb_pair_batch;
+
+/* ---- read-only state view for analysis stages ----------------------------------------- */
+typedef struct wb_wall_view {
+  const char *name;
+  double point[3], normal[3]; /* normal points into the domain                            */
+  double friction;            /* NaN when the wall uses the tangential model's value      */
+  int is_outlet;              /* 1: particles crossing it are removed                     */
+} wb_wall_view;
+
+typedef struct wb_stage_timing {
+  const char *name;  /* "neighbour", "contact.normal", "integrate", "analysis.vtk", ...  */
+  uint64_t calls;    /* compute calls (batches)                                           */
+  uint64_t items;    /* pairs or particles processed                                     */
+  double seconds;    /* wall time spent                                                   */
+} wb_stage_timing;
+
+typedef struct wb_state_view {
+  double time, dt;
+  uint64_t step;
+  size_t n; /* particles currently in the domain                                         */
+  const uint64_t *id;
+  const double *x, *y, *z;
+  const double *vx, *vy, *vz;
+  const double *wx, *wy, *wz;
+  const double *fx, *fy, *fz;   /* total force of the last evaluation                     */
+  const double *radius, *mass, *inertia;
+  const int32_t *set;           /* index of the particle set each particle came from     */
+  double gravity[3];
+  double domain_lo[3], domain_hi[3];
+  size_t n_walls;
+  const wb_wall_view *walls;
+  /* active pairs of the last force evaluation (particle pairs, then wall pairs)          */
+  size_t n_pairs;
+  const uint32_t *pair_i, *pair_j; /* pair_j is a wall index where pair_is_wall[k] = 1 */
+  const uint8_t *pair_is_wall;
+  const double *pair_gap, *pair_fn;
+  double elastic_energy;  /* sum of e_elastic over active pairs (0 if no model reports it) */
+  double work_external;   /* cumulative work of body forces other than gravity (J)        */
+  uint64_t removed;       /* particles removed through outlets so far                     */
+  size_t n_timings;
+  const wb_stage_timing *timings;
+  double wall_seconds;    /* since the run started                                        */
+  int final_call;         /* 1 on the last call, when the run ends                        */
+} wb_state_view;
+
+/* ---- model and plugin descriptors -------------------------------------------------- */
+typedef struct wb_model_desc {
+  wb_stage stage;
+  const char *name;     /* unique across all plugins, e.g. "linear_spring_dashpot"        */
+  const char *version;  /* semantic version of the model, written into resolved.json     */
+  const char *doc;      /* formula as implemented and its source                          */
+  const wb_param *params;
+  size_t n_params;
+  uint32_t fields_read; /* wb_field_bits                                                  */
+  size_t history_slots; /* doubles of per-pair state                                       */
+  const wb_knob *knobs;
+  size_t n_knobs;
+
+  /* params_json: the validated parameters with defaults filled, as a JSON object text.
+   * Returns 0 and sets *self, or non-zero with err filled.                              */
+  int (*create)(const char *params_json, const wb_host *host, void **self, wb_error *err);
+  void (*destroy)(void *self);
+
+  /* pair stages: how far beyond contact (gap > 0) this model acts for radii r_i, r_j
+   * (r_j = 0 for a wall). Contact laws return 0. May be NULL (= 0).                       */
+  double (*interaction_range)(void *self, double r_i, double r_j);
+  /* pair stages: a time-step bound (s) for the given smallest mass and radius, e.g. the
+   * collision time; the host compares dt against it. May be NULL (no bound). The
+   * returned value is the characteristic time; *steps_wanted receives the minimum number of
+   * steps the model wants per such time (e.g. 20 for a collision).                      */
+  double (*time_scale)(void *self, double m_min, double r_min, double *steps_wanted);
+  int (*compute_pairs)(void *self, wb_pair_batch *batch, wb_error *err);
+
+  /* analysis stage: called on the host-managed schedule ("start", "every" in the scene)
+   * and once more at the end with view->final_call = 1. `observables_json` may be set to
+   * a JSON object text (owned by the plugin, valid until the next call) that the host
+   * merges into summary.json "observables" under the model's name.                     */
+  int (*analyze)(void *self, const wb_state_view *view, const char **observables_json,
+                 wb_error *err);
+} wb_model_desc;
+
+typedef struct wb_plugin_desc {
+  uint32_t abi_major, abi_minor;
+  const char *library;  /* family name, e.g. "contact"                                    */
+  const wb_model_desc *models;
+  size_t n_models;
+} wb_plugin_desc;
+
+typedef const wb_plugin_desc *(*wb_entry_fn)(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* WETBED_PLUGIN_ABI_H */

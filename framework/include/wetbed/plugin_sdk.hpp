@@ -1,0 +1,239 @@
+// wetbed plugin SDK — header-only helpers for writing a plugin in C++.
+//
+// Nothing here crosses the library boundary: it turns a plain C++ class into the C
+// descriptor of plugin_abi.h. Each plugin parses its parameters with its own (hidden)
+// nlohmann-json copy and converts every exception into a wb_error before returning to
+// the host.
+//
+// A pair model is a class with
+//     Model(const wb::sdk::Params&, const wb_host*);             // may throw
+//     void compute(const wb_pair_batch&) const;                   // may throw
+//   optional:
+//     double interaction_range(double r_i, double r_j) const;     // default 0
+//     double time_scale(double m_min, double r_min, double* steps_wanted) const;
+// An analysis model is a class with
+//     Model(const wb::sdk::Params&, const wb_host*);
+//     const char* analyze(const wb_state_view&);  // returns observables JSON or nullptr
+//
+//   static const wb_param kParams[] = { wb::sdk::number("k", "N/m", ...), ... };
+//   static const wb_model_desc kModels[] = {
+//       wb::sdk::pair_model<MyLaw>(WB_STAGE_CONTACT_NORMAL, "my_law", "1.0.0", kDoc, kParams),
+//   };
+//   WB_DEFINE_PLUGIN("contact", kModels)
+#pragma once
+
+#include <wetbed/plugin_abi.h>
+
+#include <boost/dll/alias.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace wb::sdk {
+
+// ---- errors -----------------------------------------------------------------------
+inline void set_error(wb_error *err, const char *fmt, ...) {
+  if (!err) return;
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(err->message, sizeof err->message, fmt, ap);
+  va_end(ap);
+}
+
+// Thrown by model code to report a failure with a message; caught at the boundary.
+struct Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// ---- parameters ---------------------------------------------------------------------
+// The host has validated types and ranges and filled defaults before create runs, so a
+// missing key here is a programming error in the plugin's own table.
+class Params {
+ public:
+  explicit Params(nlohmann::json j) : j_(std::move(j)) {}
+  double number(const char *name) const { return at(name).get<double>(); }
+  long long integer(const char *name) const { return at(name).get<long long>(); }
+  bool flag(const char *name) const { return at(name).get<bool>(); }
+  std::string text(const char *name) const { return at(name).get<std::string>(); }
+  bool has(const char *name) const { return j_.contains(name) && !j_[name].is_null(); }
+  const nlohmann::json &at(const char *name) const {
+    auto it = j_.find(name);
+    if (it == j_.end()) throw Failure(std::string("parameter '") + name + "' missing");
+    return *it;
+  }
+  const nlohmann::json &json() const { return j_; }
+
+ private:
+  nlohmann::json j_;
+};
+
+// ---- parameter table entries -------------------------------------------------------
+// def_json == nullptr means "required".
+constexpr wb_param number(const char *name, const char *unit, double min, double max,
+                          const char *def_json, const char *doc, bool min_exclusive = false,
+                          bool max_exclusive = false) {
+  return wb_param{name, WB_PARAM_NUMBER, unit, min, max, min_exclusive ? 1 : 0,
+                  max_exclusive ? 1 : 0, def_json ? 0 : 1, def_json, nullptr, doc};
+}
+constexpr wb_param integer(const char *name, const char *unit, double min, double max,
+                           const char *def_json, const char *doc) {
+  return wb_param{name, WB_PARAM_INTEGER, unit, min, max, 0, 0, def_json ? 0 : 1,
+                  def_json, nullptr, doc};
+}
+constexpr wb_param flag(const char *name, const char *def_json, const char *doc) {
+  return wb_param{name, WB_PARAM_BOOL, "", 0, 1, 0, 0, def_json ? 0 : 1, def_json, nullptr,
+                  doc};
+}
+constexpr wb_param choice(const char *name, const char *choices, const char *def_json,
+                          const char *doc) {
+  return wb_param{name, WB_PARAM_STRING, "", 0, 0, 0, 0, def_json ? 0 : 1, def_json,
+                  choices, doc};
+}
+constexpr wb_param text(const char *name, const char *def_json, const char *doc) {
+  return wb_param{name, WB_PARAM_STRING, "", 0, 0, 0, 0, def_json ? 0 : 1, def_json,
+                  nullptr, doc};
+}
+constexpr wb_param number_list(const char *name, const char *unit, double min, double max,
+                               const char *def_json, const char *doc) {
+  return wb_param{name, WB_PARAM_NUMBER_LIST, unit, min, max, 0, 0, def_json ? 0 : 1,
+                  def_json, nullptr, doc};
+}
+constexpr wb_param integer_list(const char *name, double min, double max,
+                                const char *def_json, const char *doc) {
+  return wb_param{name, WB_PARAM_INTEGER_LIST, "1", min, max, 0, 0, def_json ? 0 : 1,
+                  def_json, nullptr, doc};
+}
+
+// ---- host services ------------------------------------------------------------------
+class Host {
+ public:
+  explicit Host(const wb_host *h) : h_(h) {}
+  void log(int level, const std::string &msg) const {
+    if (h_ && h_->log) h_->log(h_->ctx, level, msg.c_str());
+  }
+  void write_file(const std::string &rel, const std::string &data) const {
+    wb_error e{};
+    if (!h_ || !h_->write_file) throw Failure("host offers no file output");
+    if (h_->write_file(h_->ctx, rel.c_str(), data.data(), data.size(), &e) != 0)
+      throw Failure(e.message);
+  }
+  void append_file(const std::string &rel, const std::string &data) const {
+    wb_error e{};
+    if (!h_ || !h_->append_file) throw Failure("host offers no file output");
+    if (h_->append_file(h_->ctx, rel.c_str(), data.data(), data.size(), &e) != 0)
+      throw Failure(e.message);
+  }
+  std::string output_dir() const { return h_ && h_->output_dir ? h_->output_dir : ""; }
+
+ private:
+  const wb_host *h_;
+};
+
+// ---- adapters: C++ class -> C function pointers ---------------------------------------
+namespace detail {
+template <class F>
+int guarded(wb_error *err, F &&f) {
+  try {
+    f();
+    return 0;
+  } catch (const std::exception &e) {
+    set_error(err, "%s", e.what());
+  } catch (...) {
+    set_error(err, "unknown exception");
+  }
+  return 1;
+}
+
+template <class Model>
+int create(const char *params_json, const wb_host *host, void **self, wb_error *err) {
+  *self = nullptr;
+  return guarded(err, [&] {
+    Params p(nlohmann::json::parse(params_json ? params_json : "{}"));
+    *self = new Model(p, host);
+  });
+}
+template <class Model>
+void destroy(void *self) {
+  delete static_cast<Model *>(self);
+}
+template <class Model>
+int compute_pairs(void *self, wb_pair_batch *b, wb_error *err) {
+  return guarded(err, [&] { static_cast<const Model *>(self)->compute(*b); });
+}
+template <class Model>
+double interaction_range(void *self, double ri, double rj) {
+  return static_cast<const Model *>(self)->interaction_range(ri, rj);
+}
+template <class Model>
+double time_scale(void *self, double m, double r, double *steps) {
+  return static_cast<const Model *>(self)->time_scale(m, r, steps);
+}
+template <class Model>
+int analyze(void *self, const wb_state_view *v, const char **obs, wb_error *err) {
+  *obs = nullptr;
+  return guarded(err, [&] { *obs = static_cast<Model *>(self)->analyze(*v); });
+}
+}  // namespace detail
+
+template <class Model, size_t NP>
+constexpr wb_model_desc pair_model(wb_stage stage, const char *name, const char *version,
+                                   const char *doc, const wb_param (&params)[NP],
+                                   uint32_t fields_read = 0, size_t history_slots = 0,
+                                   const wb_knob *knobs = nullptr, size_t n_knobs = 0) {
+  wb_model_desc d{};
+  d.stage = stage;
+  d.name = name;
+  d.version = version;
+  d.doc = doc;
+  d.params = params;
+  d.n_params = NP;
+  d.fields_read = fields_read;
+  d.history_slots = history_slots;
+  d.knobs = knobs;
+  d.n_knobs = n_knobs;
+  d.create = &detail::create<Model>;
+  d.destroy = &detail::destroy<Model>;
+  if constexpr (requires(const Model &m) { m.interaction_range(0.0, 0.0); })
+    d.interaction_range = &detail::interaction_range<Model>;
+  if constexpr (requires(const Model &m, double *s) { m.time_scale(0.0, 0.0, s); })
+    d.time_scale = &detail::time_scale<Model>;
+  d.compute_pairs = &detail::compute_pairs<Model>;
+  return d;
+}
+
+template <class Model, size_t NP>
+constexpr wb_model_desc analysis_model(const char *name, const char *version,
+                                       const char *doc, const wb_param (&params)[NP]) {
+  wb_model_desc d{};
+  d.stage = WB_STAGE_ANALYSIS;
+  d.name = name;
+  d.version = version;
+  d.doc = doc;
+  d.params = params;
+  d.n_params = NP;
+  d.create = &detail::create<Model>;
+  d.destroy = &detail::destroy<Model>;
+  d.analyze = &detail::analyze<Model>;
+  return d;
+}
+
+}  // namespace wb::sdk
+
+// Defines the ABI stamp (plain data, read before any plugin code runs) and the entry
+// point, both exported as Boost.DLL aliases in the "wetbed" section.
+#define WB_DEFINE_PLUGIN(family, models_array)                                           \
+  namespace {                                                                            \
+  const wb_plugin_desc wb_plugin_desc_ = {                                               \
+      WB_ABI_MAJOR, WB_ABI_MINOR, family, models_array,                                  \
+      sizeof(models_array) / sizeof((models_array)[0])};                                 \
+  }                                                                                      \
+  extern "C" const wb_plugin_desc *wb_plugin_entry_impl() { return &wb_plugin_desc_; }   \
+  extern "C" const wb_abi_stamp wb_abi_stamp_impl = {WB_ABI_MAJOR, WB_ABI_MINOR,         \
+                                                     WB_BUILD_FINGERPRINT};              \
+  BOOST_DLL_ALIAS_SECTIONED(wb_plugin_entry_impl, wetbed_plugin_entry, wetbed)           \
+  BOOST_DLL_ALIAS_SECTIONED(wb_abi_stamp_impl, wetbed_abi_stamp, wetbed)

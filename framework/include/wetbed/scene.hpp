@@ -1,0 +1,125 @@
+// The scene file: parsing, --set overrides, validation, and the resolved scene.
+//
+// Validation collects every issue before anything runs (each with its JSON path, the
+// offending value, what is allowed, and "did you mean" for names); unknown keys are
+// errors. Model parameters are validated against each plugin's own schema
+// (wb_param tables), with defaults filled in. The documented schema lives in
+// configs/schema/scene.schema.json.
+#pragma once
+
+#include <wetbed/registry.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace wetbed {
+
+using Vec3 = std::array<double, 3>;
+
+struct Material {
+  std::string name;
+  double density = 0;   // kg/m^3
+  double diameter = 0;  // m
+};
+
+struct Region {
+  Vec3 lo{}, hi{};
+};
+
+// One particle set: how its particles are placed at t = 0.
+struct ParticleSet {
+  enum class Insert { RandomPack, Lattice, List };
+  std::string material;
+  Insert insert = Insert::RandomPack;
+  std::size_t count = 0;        // random_pack, lattice (0 for lattice: fill the region)
+  Region region;                // random_pack, lattice (default: the domain less walls)
+  std::uint64_t seed = 1;       // random_pack, lattice jitter
+  double spacing = 0;           // lattice: site spacing (m); 0 = diameter * 1.0001
+  double jitter = 0;            // lattice: random displacement amplitude (m)
+  Vec3 velocity{};              // initial velocity of every particle (random_pack, lattice)
+  std::vector<Vec3> positions;  // list
+  std::vector<Vec3> velocities;          // list (empty: zero)
+  std::vector<Vec3> angular_velocities;  // list (empty: zero)
+  std::vector<double> diameters;         // list (empty: the material's)
+};
+
+struct Wall {
+  std::string name;
+  Vec3 point{};
+  Vec3 normal{};              // unit, pointing into the domain
+  std::optional<double> friction;  // overrides the tangential model's wall value
+  bool outlet = false;        // particles crossing it are removed and counted
+};
+
+// A body force acting on particles inside a region (the bench's spout-like column).
+struct BodyForce {
+  Region region;
+  Vec3 acceleration{};  // m/s^2, added to gravity for particles inside the region
+};
+
+// A model chosen in `effects`, with its validated parameters (defaults filled).
+struct ModelChoice {
+  std::string path;           // "effects.contact.normal"
+  std::string name;           // model name
+  const LoadedModel *model = nullptr;
+  nlohmann::json params;      // validated, defaults filled, without "model"
+  // analysis only: host-managed schedule
+  double start = 0;           // s
+  double every = 0;           // s; 0 = every step
+};
+
+struct Scene {
+  int schema_version = 1;
+  std::string description;
+  std::vector<std::string> plugin_search_paths;
+  Region domain;
+  double dt = 0;
+  double end = 0;
+  Vec3 gravity{0, 0, -9.81};
+  double skin = 0;              // neighbour skin (m); resolved: 0.2 * smallest diameter
+  int sort_every = 1000;        // steps between re-sorts by cell (0 = never)
+  std::vector<Material> materials;
+  std::vector<ParticleSet> particles;
+  std::vector<Wall> walls;
+  std::vector<BodyForce> body_forces;
+  // effects: absence is the switch. Pair stages in pipeline order.
+  std::optional<ModelChoice> contact_normal;
+  std::optional<ModelChoice> contact_tangential;
+  std::optional<ModelChoice> rolling;
+  std::vector<ModelChoice> analysis;
+  nlohmann::json resolved;      // the whole scene with defaults filled (resolved.json)
+};
+
+// Reads a JSON file; malformed JSON raises InputError with "file:line:column: reason".
+nlohmann::json read_json_file(const std::string &path);
+
+// Applies "--set a.b.c=VALUE" overrides. VALUE is parsed as JSON when it parses
+// (numbers, true, [1,2], {"k":1}), else taken as a string. Array elements are
+// addressed by index ("particles.0.count=10"). A path through a missing object key
+// creates it; a path into a non-object or past an array's end is an Issue.
+void apply_overrides(nlohmann::json &scene, const std::vector<std::string> &sets,
+                     std::vector<Issue> &issues);
+
+// Validates and resolves. The registry must already hold the plugins of the scene's
+// plugins.search_paths (see load_scene). Throws InputError with every issue found.
+Scene resolve_scene(const nlohmann::json &scene, const PluginRegistry &registry);
+
+// read_json_file + apply_overrides + load plugins (search paths relative to the scene
+// file's folder, then the defaults) + resolve_scene.
+Scene load_scene(const std::string &path, const std::vector<std::string> &sets,
+                 PluginRegistry &registry);
+
+// Validates one model's parameters against its schema; issues get path prefix `path`.
+nlohmann::json validate_model_params(const wb_model_desc &desc, const nlohmann::json &given,
+                                     const std::string &path, std::vector<Issue> &issues,
+                                     const std::vector<std::string> &host_keys = {});
+
+// Closest candidate by edit distance, or "" when nothing is close.
+std::string did_you_mean(const std::string &word, const std::vector<std::string> &candidates);
+
+}  // namespace wetbed
