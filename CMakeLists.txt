@@ -46,10 +46,11 @@ target_link_libraries(wetbed_sdk INTERFACE nlohmann_json::nlohmann_json Boost::h
 target_compile_features(wetbed_sdk INTERFACE cxx_std_20)
 
 include(cmake/WetbedPlugin.cmake)
-include(cmake/Install.cmake OPTIONAL)
 
 add_subdirectory(framework)
 add_subdirectory(plugins)
+# install rules, CMake package (find_package(wetbed)) and the SDK
+include(cmake/Install.cmake OPTIONAL)
 
 if(WETBED_BUILD_TESTS)
   enable_testing()
