@@ -1,0 +1,84 @@
+// Neighbour search: linked cells feeding a Verlet half list with skin.
+//
+// Each particle pair within r_i + r_j + range + skin appears once, stored under the
+// particle with the smaller id (ids never change, so a pair's orientation — and with it
+// the sign of any vector history such as a tangential spring — is stable across
+// rebuilds and re-sorting). Particle–wall pairs form a second list with the same
+// layout: walls go through the same pair stages as particles.
+//
+// Pair history (the slots that models declared) lives beside the list and is carried
+// across rebuilds by matching pairs; a pair that leaves the list loses its history.
+// The list is rebuilt when some particle has moved more than skin/2 since the last build.
+#pragma once
+
+#include <wetbed/particles.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace wetbed {
+
+struct PlaneWall {
+  double px, py, pz;  // a point on the plane
+  double nx, ny, nz;  // unit normal into the domain
+};
+
+// Compressed rows: the partners of row particle i are col[row[i] .. row[i+1]).
+struct PairRows {
+  std::vector<std::uint32_t> row;  // size n + 1
+  std::vector<std::uint32_t> col;  // partner particle (or wall) index
+  std::vector<double> hist;        // col.size() * hist_stride
+  std::size_t pairs() const { return col.size(); }
+};
+
+struct NeighbourSettings {
+  double skin = 0;         // m
+  double range = 0;        // largest interaction range beyond contact (m), 0 when dry
+  double max_radius = 0;   // largest particle radius (cell size)
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // binning box (the domain)
+};
+
+class NeighbourList {
+ public:
+  void configure(const NeighbourSettings &s, std::size_t hist_stride_pairs,
+                 std::size_t hist_stride_walls);
+
+  // Full rebuild. `order` (may be null) says that particle k now was particle order[k]
+  // at the last build (re-sort or removal): history is carried over accordingly.
+  void build(const ParticleStore &p, const std::vector<PlaneWall> &walls,
+             const std::vector<std::uint32_t> *order);
+
+  // True when some particle moved more than skin/2 since the last build.
+  bool needs_rebuild(const ParticleStore &p) const;
+
+  // An ordering of the particles by cell (for re-sorting memory for locality).
+  std::vector<std::uint32_t> cell_order(const ParticleStore &p) const;
+
+  const PairRows &particle_pairs() const { return pp_; }
+  const PairRows &wall_pairs() const { return pw_; }
+  PairRows &particle_pairs() { return pp_; }
+  PairRows &wall_pairs() { return pw_; }
+  std::size_t hist_stride_pairs() const { return hs_pp_; }
+  std::size_t hist_stride_walls() const { return hs_pw_; }
+  std::uint64_t builds() const { return builds_; }
+  const NeighbourSettings &settings() const { return s_; }
+
+  // Splits rows [0, n) into `parts` contiguous ranges of about equal pair counts
+  // (for static, deterministic thread partitions). Returns parts+1 boundaries.
+  std::vector<std::size_t> balanced_ranges(int parts) const;
+
+ private:
+  void bin(const ParticleStore &p);
+  NeighbourSettings s_;
+  std::size_t hs_pp_ = 0, hs_pw_ = 0;
+  PairRows pp_, pw_;
+  std::vector<double> x0_, y0_, z0_;
+  // cell grid
+  int nc_[3] = {1, 1, 1};
+  double inv_h_[3] = {0, 0, 0};
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  std::uint64_t builds_ = 0;
+};
+
+}  // namespace wetbed

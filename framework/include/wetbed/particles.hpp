@@ -1,0 +1,38 @@
+// Particle store: structure of arrays, one column per quantity.
+//
+// Columns that only some physics needs (liquid content, interpolated gas velocity) are
+// added by the issue that brings that physics and exist only when a loaded stage
+// declares them; the dry DEM columns below are always present.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace wetbed {
+
+struct ParticleStore {
+  // state
+  std::vector<double> x, y, z;
+  std::vector<double> vx, vy, vz;
+  std::vector<double> wx, wy, wz;
+  // forces and torques of the last evaluation
+  std::vector<double> fx, fy, fz;
+  std::vector<double> tx, ty, tz;
+  // properties
+  std::vector<double> radius, mass, inv_mass, inertia, inv_inertia;
+  std::vector<std::uint64_t> id;  // stable identity (insertion order); survives re-sorting
+  std::vector<std::int32_t> set;  // particle set index in the scene
+
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+  // Appends a particle at rest with the given geometry and density.
+  void add(double px, double py, double pz, double r, double density, std::uint64_t pid,
+           std::int32_t pset);
+
+  // Reorders so that new index k holds old index order[k]; indices not listed are
+  // dropped (removal through outlets). order must not repeat an index.
+  void reorder(const std::vector<std::uint32_t> &order);
+};
+
+}  // namespace wetbed

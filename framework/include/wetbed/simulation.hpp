@@ -1,0 +1,109 @@
+// The time loop: neighbour list -> pair stages (particles, then walls, the same stages)
+// -> body forces -> integration (velocity Verlet, translation and rotation) -> analysis
+// stages on their own schedules. Every stage is timed.
+#pragma once
+
+#include <wetbed/neighbour.hpp>
+#include <wetbed/output.hpp>
+#include <wetbed/particles.hpp>
+#include <wetbed/registry.hpp>
+#include <wetbed/scene.hpp>
+#include <wetbed/timing.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace wetbed {
+
+struct RunOptions {
+  int threads = 0;          // 0: OpenMP default
+  bool progress = false;    // progress line on stderr
+  double progress_interval = 1.0;  // s of wall time between progress lines
+};
+
+// A pair stage bound to its model instance.
+struct PairStage {
+  std::string name;  // "contact.normal"
+  std::unique_ptr<ModelInstance> instance;
+  std::size_t hist_offset = 0;  // first slot of this model in the pair's history
+  int timer = -1;
+};
+
+struct AnalysisStage {
+  std::string name;  // "analysis.vtk"
+  std::unique_ptr<ModelInstance> instance;
+  double start = 0, every = 0, next = 0;
+  int timer = -1;
+  std::string observables;  // last JSON text returned
+};
+
+class Simulation {
+ public:
+  // Creates models, inserts particles (throws InputError if they do not fit) and builds
+  // the first neighbour list. `out` may be null (no analysis output possible then).
+  Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt);
+  ~Simulation();
+
+  // Runs to scene.end. Throws NonFiniteError / PluginError; returns summary.json.
+  nlohmann::json run();
+  // Advances one step (used by tests and run()).
+  void step();
+
+  const ParticleStore &particles() const { return p_; }
+  double time() const { return time_; }
+  std::uint64_t steps() const { return step_; }
+  const Timers &timers() const { return timers_; }
+  const NeighbourList &neighbours() const { return nl_; }
+  nlohmann::json time_step_report() const { return dt_report_; }
+
+ private:
+  struct ThreadScratch;
+  void compute_forces();
+  void pair_pass(bool walls, bool diagnose);
+  void check_finite();
+  void diagnose_non_finite();
+  void run_analysis(bool final_call);
+  void remove_outlet_crossings(std::vector<std::uint32_t> &order);
+  void rebuild_if_needed();
+  wb_state_view make_view(bool final_call);
+  void check_time_step();
+
+  const Scene &scene_;
+  OutputDir *out_;
+  RunOptions opt_;
+  int nthreads_ = 1;
+  ParticleStore p_;
+  NeighbourList nl_;
+  std::vector<PlaneWall> walls_, outlets_;
+  std::vector<std::string> wall_names_;
+  std::vector<wb_wall_view> wall_views_;
+  std::vector<double> wall_friction_;  // NaN = model's value
+  std::vector<std::uint8_t> wall_outlet_;
+  bool any_outlet_ = false;
+  std::vector<PairStage> stages_;
+  std::vector<AnalysisStage> analysis_;
+  std::size_t hist_stride_ = 0;
+  bool need_roll_ = false;
+  std::vector<std::unique_ptr<ThreadScratch>> scratch_;
+  std::vector<std::size_t> ranges_;
+  Timers timers_;
+  int t_neigh_ = -1, t_pairs_ = -1, t_integrate_ = -1, t_body_ = -1;
+  double time_ = 0, dt_ = 0;
+  std::uint64_t step_ = 0, last_sort_ = 0, removed_ = 0;
+  double work_external_ = 0, elastic_energy_ = 0, wall_seconds_ = 0;
+  Timers::clock::time_point last_flush_ = Timers::clock::now();
+  double gx_ = 0, gy_ = 0, gz_ = 0;
+  nlohmann::json dt_report_;
+  // last evaluation's active pairs (for analysis views), filled only on demand
+  std::vector<std::uint32_t> view_pi_, view_pj_;
+  std::vector<std::uint8_t> view_wall_;
+  std::vector<double> view_gap_, view_fn_;
+  std::vector<wb_stage_timing> view_timings_;
+  bool want_pairs_in_view_ = false;
+};
+
+}  // namespace wetbed

@@ -1,0 +1,268 @@
+#include <wetbed/cli.hpp>
+#include <wetbed/errors.hpp>
+#include <wetbed/output.hpp>
+#include <wetbed/registry.hpp>
+#include <wetbed/scene.hpp>
+#include <wetbed/simulation.hpp>
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace wetbed {
+
+namespace {
+
+const char *kUsage = R"(wetbed — CFD-DEM for wet granular-gas flows
+
+usage:
+  wetbed run SCENE [--out DIR] [--set PATH=VALUE ...] [--threads N] [--overwrite] [--quiet]
+  wetbed check SCENE [--set PATH=VALUE ...] [--print]
+  wetbed plugins [--json] [--path DIR ...]
+  wetbed describe MODEL [--json]
+  wetbed --version
+
+  --set PATH=VALUE   override any scene value by its JSON path, e.g.
+                     --set effects.contact.normal.restitution=0.5  --set particles[0].count=100
+  --out DIR          output folder (default: out/<scene name>)
+  --threads N        OpenMP threads (default: all cores); results are deterministic per N
+  --overwrite        allow writing into a folder that holds an earlier run
+
+exit codes: 0 ok, 2 invalid input, 3 the run turned non-finite, 4 runtime/output error
+)";
+
+struct Args {
+  std::string command;
+  std::vector<std::string> positional;
+  std::vector<std::string> sets;
+  std::vector<std::string> paths;
+  std::string out;
+  int threads = 0;
+  bool json = false, overwrite = false, quiet = false, print = false;
+};
+
+Args parse_args(int argc, char **argv) {
+  Args a;
+  std::vector<std::string> v(argv + 1, argv + argc);
+  if (v.empty()) throw InputError(std::string("no command given\n") + kUsage);
+  a.command = v[0];
+  auto value = [&](std::size_t &k, const std::string &flag) -> std::string {
+    if (k + 1 >= v.size()) throw InputError(flag + " needs a value");
+    return v[++k];
+  };
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    const std::string &s = v[k];
+    if (s == "--set") a.sets.push_back(value(k, s));
+    else if (s.rfind("--set=", 0) == 0) a.sets.push_back(s.substr(6));
+    else if (s == "--out") a.out = value(k, s);
+    else if (s == "--path") a.paths.push_back(value(k, s));
+    else if (s == "--threads") {
+      const std::string t = value(k, s);
+      try {
+        a.threads = std::stoi(t);
+      } catch (...) {
+        a.threads = -1;
+      }
+      if (a.threads < 1) throw InputError("--threads: expected a positive integer, got '" + t + "'");
+    } else if (s == "--json") a.json = true;
+    else if (s == "--overwrite") a.overwrite = true;
+    else if (s == "--quiet") a.quiet = true;
+    else if (s == "--print") a.print = true;
+    else if (s.rfind("--", 0) == 0) throw InputError("unknown option '" + s + "'\n" + kUsage);
+    else a.positional.push_back(s);
+  }
+  return a;
+}
+
+void print_issues(const InputError &e) {
+  if (e.issues().empty()) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return;
+  }
+  std::fprintf(stderr, "error: the scene is invalid (%zu problem%s):\n", e.issues().size(),
+               e.issues().size() == 1 ? "" : "s");
+  for (const Issue &i : e.issues()) std::fprintf(stderr, "  %s\n", i.str().c_str());
+}
+
+void setup_stderr_logger(bool quiet) {
+  auto logger = spdlog::stderr_color_mt("wetbed");
+  logger->set_pattern("[%l] %v");
+  logger->set_level(quiet ? spdlog::level::warn : spdlog::level::info);
+  spdlog::set_default_logger(logger);
+}
+
+int cmd_plugins(const Args &a) {
+  PluginRegistry reg;
+  std::vector<std::string> dirs = a.paths;
+  for (auto &d : PluginRegistry::default_search_paths()) dirs.push_back(d);
+  reg.load_directories(dirs);
+  if (a.json) {
+    std::cout << reg.to_json().dump(2) << "\n";
+    return kExitOk;
+  }
+  for (wb_stage st : {WB_STAGE_CONTACT_NORMAL, WB_STAGE_COHESION, WB_STAGE_CONTACT_TANGENTIAL,
+                      WB_STAGE_ROLLING, WB_STAGE_DRAG, WB_STAGE_ANALYSIS}) {
+    auto models = reg.models(st);
+    if (models.empty()) continue;
+    std::cout << stage_name(st) << ":\n";
+    for (const LoadedModel *m : models)
+      std::cout << "  " << m->desc->name << "@" << m->desc->version << "  (" << m->library_path << ")\n";
+  }
+  std::cout << "searched:";
+  for (auto &s : reg.searched()) std::cout << " " << s;
+  std::cout << "\n";
+  if (!reg.failures().empty()) {
+    std::cout << "libraries that failed to load:\n";
+    for (auto &f : reg.failures()) std::cout << "  " << f.path << ": " << f.reason << "\n";
+  }
+  return kExitOk;
+}
+
+int cmd_describe(const Args &a) {
+  if (a.positional.size() != 1) throw InputError("usage: wetbed describe MODEL");
+  PluginRegistry reg;
+  std::vector<std::string> dirs = a.paths;
+  for (auto &d : PluginRegistry::default_search_paths()) dirs.push_back(d);
+  reg.load_directories(dirs);
+  auto d = reg.describe(a.positional[0]);
+  if (!d) throw InputError({Issue{"MODEL", "\"" + a.positional[0] + "\"",
+                                  reg.unknown_model_message(a.positional[0], std::nullopt)}});
+  if (a.json) {
+    std::cout << d->dump(2) << "\n";
+    return kExitOk;
+  }
+  const auto &j = *d;
+  std::cout << j.value("name", "") << "@" << j.value("version", "") << "  [" << j.value("stage", "")
+            << "]  " << j.value("library", "") << "\n\n"
+            << j.value("doc", "") << "\n\nparameters:\n";
+  for (const auto &p : j.value("params", nlohmann::json::array())) {
+    std::cout << "  " << p.value("name", "") << " (" << p.value("type", "");
+    if (!p.value("unit", std::string()).empty()) std::cout << ", " << p.value("unit", "");
+    std::cout << ")";
+    if (p.contains("min") || p.contains("max"))
+      std::cout << " range " << (p.contains("min") ? p["min"].dump() : "-inf") << " .. "
+                << (p.contains("max") ? p["max"].dump() : "inf");
+    if (p.value("required", false)) std::cout << " required";
+    else if (p.contains("default")) std::cout << " default " << p["default"].dump();
+    if (p.contains("choices")) std::cout << " choices " << p["choices"].dump();
+    std::cout << "\n      " << p.value("doc", "") << "\n";
+  }
+  return kExitOk;
+}
+
+int cmd_check(const Args &a) {
+  if (a.positional.size() != 1) throw InputError("usage: wetbed check SCENE [--set PATH=VALUE ...]");
+  PluginRegistry reg;
+  Scene s = load_scene(a.positional[0], a.sets, reg);
+  if (a.print) {
+    std::cout << s.resolved.dump(2) << "\n";
+  } else {
+    std::size_t n = 0;
+    for (const auto &ps : s.particles) n += ps.insert == ParticleSet::Insert::List ? ps.positions.size() : ps.count;
+    std::cout << "ok: " << a.positional[0] << " — " << s.particles.size() << " particle set(s)"
+              << (n ? ", " + std::to_string(n) + " particles" : std::string()) << ", dt = " << s.dt
+              << " s, end = " << s.end << " s\n";
+    for (const auto &m : s.resolved.value("models", nlohmann::json::array()))
+      std::cout << "  " << m.value("path", "") << ": " << m.value("model", "") << "\n";
+  }
+  return kExitOk;
+}
+
+std::string default_out_dir(const std::string &scene) {
+  return (std::filesystem::path("out") / std::filesystem::path(scene).stem()).string();
+}
+
+int cmd_run(const Args &a) {
+  if (a.positional.size() != 1) throw InputError("usage: wetbed run SCENE [--out DIR] [--set PATH=VALUE ...]");
+  PluginRegistry reg;
+  Scene scene = load_scene(a.positional[0], a.sets, reg);
+  const std::string dir = a.out.empty() ? default_out_dir(a.positional[0]) : a.out;
+  OutputDir out(dir, a.overwrite);
+  // one logger for the process, also into the run folder
+  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(
+      (std::filesystem::path(out.path()) / "wetbed.log").string(), true);
+  file_sink->set_level(spdlog::level::debug);
+  spdlog::default_logger()->sinks().push_back(file_sink);
+  spdlog::info("wetbed {} run {} -> {}", WETBED_VERSION, a.positional[0], out.path());
+  out.write("resolved.json", scene.resolved.dump(2) + "\n");
+
+  RunOptions opt;
+  opt.threads = a.threads;
+  opt.progress = !a.quiet && isatty(STDERR_FILENO);
+  nlohmann::json summary;
+  try {
+    Simulation sim(scene, &out, opt);
+    spdlog::info("{} particles, {} steps of {} s, {} thread(s)", sim.particles().size(),
+                 static_cast<long long>(std::llround(scene.end / scene.dt)), scene.dt,
+                 opt.threads > 0 ? opt.threads : 0);
+    summary = sim.run();
+  } catch (const std::exception &e) {
+    // publish what the diagnostics wrote so far, but no summary.json: the run is not complete
+    nlohmann::json fail{{"status", "failed"}, {"error", e.what()}};
+    try {
+      out.write("failure.json", fail.dump(2) + "\n");
+      out.finalize();
+    } catch (...) {
+    }
+    throw;
+  }
+  summary["scene"] = std::filesystem::absolute(a.positional[0]).string();
+  summary["wetbed_version"] = WETBED_VERSION;
+  summary["models"] = scene.resolved.value("models", nlohmann::json::array());
+  out.write("summary.json", summary.dump(2) + "\n");
+  out.finalize();
+  spdlog::info("{} steps, {:.3g} s wall, {:.3g} particle-steps/s", summary["steps"].get<long long>(),
+               summary["wall_seconds"].get<double>(), summary["particle_steps_per_second"].get<double>());
+  std::printf("outputs: %s\n", std::filesystem::absolute(out.path()).string().c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int cli_main(int argc, char **argv) {
+  try {
+    if (argc >= 2 && (std::string(argv[1]) == "--version" || std::string(argv[1]) == "version")) {
+      std::printf("wetbed %s (plugin ABI %d.%d)\n", WETBED_VERSION, WB_ABI_MAJOR, WB_ABI_MINOR);
+      return kExitOk;
+    }
+    if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
+                      std::string(argv[1]) == "help")) {
+      std::fputs(kUsage, stdout);
+      return kExitOk;
+    }
+    const Args a = parse_args(argc, argv);
+    setup_stderr_logger(a.quiet || a.json);
+    if (a.command == "run") return cmd_run(a);
+    if (a.command == "check") return cmd_check(a);
+    if (a.command == "plugins") return cmd_plugins(a);
+    if (a.command == "describe") return cmd_describe(a);
+    const std::string dym = did_you_mean(a.command, {"run", "check", "plugins", "describe"});
+    throw InputError("unknown command '" + a.command + "'" +
+                     (dym.empty() ? std::string() : "; did you mean '" + dym + "'?") + "\n" + kUsage);
+  } catch (const InputError &e) {
+    print_issues(e);
+    return kExitInvalidInput;
+  } catch (const NonFiniteError &e) {
+    std::fprintf(stderr, "error: the run turned non-finite: %s\n", e.what());
+    return kExitNonFinite;
+  } catch (const OutputError &e) {
+    std::fprintf(stderr, "error: output: %s\n", e.what());
+    return kExitRuntime;
+  } catch (const PluginError &e) {
+    std::fprintf(stderr, "error: plugin: %s\n", e.what());
+    return kExitRuntime;
+  } catch (const std::exception &e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitRuntime;
+  }
+}
+
+}  // namespace wetbed

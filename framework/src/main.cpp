@@ -1,0 +1,3 @@
+#include <wetbed/cli.hpp>
+
+int main(int argc, char **argv) { return wetbed::cli_main(argc, argv); }

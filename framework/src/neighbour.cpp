@@ -1,0 +1,218 @@
+#include <wetbed/neighbour.hpp>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace wetbed {
+
+void NeighbourList::configure(const NeighbourSettings &s, std::size_t hist_stride_pairs,
+                              std::size_t hist_stride_walls) {
+  s_ = s;
+  hs_pp_ = hist_stride_pairs;
+  hs_pw_ = hist_stride_walls;
+  // Cells at least one cutoff wide, so every partner is in the 27 surrounding cells.
+  const double cutoff = 2 * s.max_radius + s.range + s.skin;
+  for (int d = 0; d < 3; ++d) {
+    const double len = std::max(s.hi[d] - s.lo[d], cutoff);
+    nc_[d] = std::max(1, static_cast<int>(std::floor(len / cutoff)));
+    nc_[d] = std::min(nc_[d], 1 << 10);
+    inv_h_[d] = nc_[d] / len;
+  }
+}
+
+void NeighbourList::bin(const ParticleStore &p) {
+  const std::size_t n = p.size();
+  const std::size_t ncell = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
+  cell_of_.resize(n);
+  cell_start_.assign(ncell + 1, 0);
+  // Out-of-box particles are clamped into the border cells: still correct (clamping is
+  // monotone, so partners stay in neighbouring cells), only slower.
+  auto cell_index = [&](double v, int d) {
+    const int c = static_cast<int>(std::floor((v - s_.lo[d]) * inv_h_[d]));
+    return std::clamp(c, 0, nc_[d] - 1);
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto c = static_cast<std::uint32_t>(
+        (cell_index(p.z[k], 2) * nc_[1] + cell_index(p.y[k], 1)) * nc_[0] +
+        cell_index(p.x[k], 0));
+    cell_of_[k] = c;
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t k = 0; k < n; ++k) cell_items_[fill[cell_of_[k]]++] = static_cast<std::uint32_t>(k);
+}
+
+std::vector<std::uint32_t> NeighbourList::cell_order(const ParticleStore &p) const {
+  // cell_items_ is already a stable counting sort by cell of the last binning; rebin to
+  // use current positions.
+  auto self = const_cast<NeighbourList *>(this);
+  self->bin(p);
+  return cell_items_;
+}
+
+namespace {
+// Carries history of row `i_new` from the old rows. Old row = order ? order[i] : i.
+void carry_row(const PairRows &old, std::size_t old_row, const std::uint32_t *old_of_new,
+               const std::uint32_t *cols, std::size_t ncols, double *hist_out,
+               std::size_t stride, bool partner_is_particle) {
+  if (stride == 0 || old_row + 1 >= old.row.size()) {
+    if (stride) std::fill(hist_out, hist_out + ncols * stride, 0.0);
+    return;
+  }
+  const std::uint32_t ob = old.row[old_row], oe = old.row[old_row + 1];
+  for (std::size_t c = 0; c < ncols; ++c) {
+    const std::uint32_t want =
+        partner_is_particle && old_of_new ? old_of_new[cols[c]] : cols[c];
+    double *dst = hist_out + c * stride;
+    bool found = false;
+    for (std::uint32_t q = ob; q < oe; ++q) {
+      if (old.col[q] == want) {
+        std::memcpy(dst, &old.hist[q * stride], stride * sizeof(double));
+        found = true;
+        break;
+      }
+    }
+    if (!found) std::fill(dst, dst + stride, 0.0);
+  }
+}
+}  // namespace
+
+void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &walls,
+                          const std::vector<std::uint32_t> *order) {
+  const std::size_t n = p.size();
+  bin(p);
+  PairRows old_pp, old_pw;
+  old_pp.row.swap(pp_.row);
+  old_pp.col.swap(pp_.col);
+  old_pp.hist.swap(pp_.hist);
+  old_pw.row.swap(pw_.row);
+  old_pw.col.swap(pw_.col);
+  old_pw.hist.swap(pw_.hist);
+  const std::uint32_t *old_of_new = order ? order->data() : nullptr;
+  // Without a reorder, an old list built for fewer particles is simply absent.
+  const bool have_old = !old_pp.row.empty();
+
+  const double skin = s_.skin, range = s_.range;
+  const int nt = omp_get_max_threads();
+  std::vector<std::vector<std::uint32_t>> tcol(nt), twall(nt);
+  std::vector<std::uint32_t> count(n), wcount(n);
+  const auto ranges_n = [&](int t) {
+    return std::pair<std::size_t, std::size_t>{n * t / nt, n * (t + 1) / nt};
+  };
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    auto [b, e] = ranges_n(t);
+    auto &cols = tcol[t];
+    auto &wcols = twall[t];
+    cols.clear();
+    wcols.clear();
+    for (std::size_t a = b; a < e; ++a) {
+      const std::uint32_t ca = cell_of_[a];
+      const int cx = static_cast<int>(ca % nc_[0]);
+      const int cy = static_cast<int>((ca / nc_[0]) % nc_[1]);
+      const int cz = static_cast<int>(ca / (static_cast<std::uint32_t>(nc_[0]) * nc_[1]));
+      const double xa = p.x[a], ya = p.y[a], za = p.z[a], ra = p.radius[a];
+      const std::uint64_t ida = p.id[a];
+      const std::size_t before = cols.size();
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z = cz + dz;
+        if (z < 0 || z >= nc_[2]) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int y = cy + dy;
+          if (y < 0 || y >= nc_[1]) continue;
+          const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nc_[0] - 1);
+          const std::size_t c0 = (static_cast<std::size_t>(z) * nc_[1] + y) * nc_[0];
+          // cells x0..x1 of this row are contiguous in cell_items_
+          for (std::uint32_t q = cell_start_[c0 + x0]; q < cell_start_[c0 + x1 + 1]; ++q) {
+            const std::uint32_t bidx = cell_items_[q];
+            if (p.id[bidx] <= ida) continue;
+            const double dx = p.x[bidx] - xa, dy2 = p.y[bidx] - ya, dz2 = p.z[bidx] - za;
+            const double cut = ra + p.radius[bidx] + range + skin;
+            if (dx * dx + dy2 * dy2 + dz2 * dz2 < cut * cut) cols.push_back(bidx);
+          }
+        }
+      }
+      // partners in index order: better locality in the pair loop
+      std::sort(cols.begin() + static_cast<std::ptrdiff_t>(before), cols.end());
+      count[a] = static_cast<std::uint32_t>(cols.size() - before);
+      const std::size_t wbefore = wcols.size();
+      for (std::size_t w = 0; w < walls.size(); ++w) {
+        const PlaneWall &pl = walls[w];
+        const double dist = (xa - pl.px) * pl.nx + (ya - pl.py) * pl.ny + (za - pl.pz) * pl.nz;
+        if (dist - ra < range + skin) wcols.push_back(static_cast<std::uint32_t>(w));
+      }
+      wcount[a] = static_cast<std::uint32_t>(wcols.size() - wbefore);
+    }
+  }
+  // concatenate in thread order: deterministic
+  pp_.row.assign(n + 1, 0);
+  pw_.row.assign(n + 1, 0);
+  for (std::size_t a = 0; a < n; ++a) {
+    pp_.row[a + 1] = pp_.row[a] + count[a];
+    pw_.row[a + 1] = pw_.row[a] + wcount[a];
+  }
+  pp_.col.resize(pp_.row[n]);
+  pw_.col.resize(pw_.row[n]);
+  for (int t = 0; t < nt; ++t) {
+    const std::size_t first = ranges_n(t).first;
+    std::copy(tcol[t].begin(), tcol[t].end(), pp_.col.begin() + pp_.row[first]);
+    std::copy(twall[t].begin(), twall[t].end(), pw_.col.begin() + pw_.row[first]);
+  }
+  pp_.hist.assign(pp_.col.size() * hs_pp_, 0.0);
+  pw_.hist.assign(pw_.col.size() * hs_pw_, 0.0);
+  if (have_old && (hs_pp_ || hs_pw_)) {
+#pragma omp parallel for schedule(static) num_threads(nt)
+    for (std::size_t a = 0; a < n; ++a) {
+      const std::size_t old_row = old_of_new ? old_of_new[a] : a;
+      if (hs_pp_)
+        carry_row(old_pp, old_row, old_of_new, &pp_.col[pp_.row[a]], count[a],
+                  pp_.hist.data() + pp_.row[a] * hs_pp_, hs_pp_, true);
+      if (hs_pw_)
+        carry_row(old_pw, old_row, nullptr, &pw_.col[pw_.row[a]], wcount[a],
+                  pw_.hist.data() + pw_.row[a] * hs_pw_, hs_pw_, false);
+    }
+  }
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+  ++builds_;
+}
+
+bool NeighbourList::needs_rebuild(const ParticleStore &p) const {
+  const std::size_t n = p.size();
+  if (x0_.size() != n) return true;
+  const double lim = 0.25 * s_.skin * s_.skin;  // (skin/2)^2
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
+  const double *__restrict x0 = x0_.data(), *__restrict y0 = y0_.data(), *__restrict z0 = z0_.data();
+  double m = 0;
+#pragma omp simd reduction(max : m)
+  for (std::size_t k = 0; k < n; ++k) {
+    const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];
+    m = std::max(m, dx * dx + dy * dy + dz * dz);
+  }
+  return m > lim;
+}
+
+std::vector<std::size_t> NeighbourList::balanced_ranges(int parts) const {
+  const std::size_t n = pp_.row.empty() ? 0 : pp_.row.size() - 1;
+  std::vector<std::size_t> b(static_cast<std::size_t>(parts) + 1, n);
+  b[0] = 0;
+  if (n == 0) return b;
+  // weight: pairs + walls + a constant per particle
+  const double total = static_cast<double>(pp_.row[n] + pw_.row[n] + 2 * n);
+  std::size_t a = 0;
+  for (int t = 1; t < parts; ++t) {
+    const double target = total * t / parts;
+    while (a < n && static_cast<double>(pp_.row[a] + pw_.row[a] + 2 * a) < target) ++a;
+    b[static_cast<std::size_t>(t)] = a;
+  }
+  return b;
+}
+
+}  // namespace wetbed

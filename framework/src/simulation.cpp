@@ -1,0 +1,794 @@
+#include <wetbed/errors.hpp>
+#include <wetbed/insertion.hpp>
+#include <wetbed/simulation.hpp>
+
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+namespace wetbed {
+
+namespace {
+constexpr std::size_t kBatch = 1024;  // pairs per plugin call
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double seconds_since(Timers::clock::time_point t0) {
+  return std::chrono::duration<double>(Timers::clock::now() - t0).count();
+}
+}  // namespace
+
+// Per-thread batch buffers, force accumulators and stage timings.
+struct Simulation::ThreadScratch {
+  std::vector<std::uint32_t> i, j, slot;
+  std::vector<double> gap, nx, ny, nz, vn, vtx, vty, vtz, wrx, wry, wrz, rad_i, rad_j, r_eff,
+      m_eff, hist, fn, ftx, fty, ftz, tqx, tqy, tqz, e_el;
+  // force accumulators of threads other than 0 (thread 0 writes the particles directly)
+  std::vector<double> fx, fy, fz, tx, ty, tz;
+  std::size_t touched_lo = 0, touched_hi = 0;  // window of particle indices written
+  std::vector<double> stage_seconds;
+  std::vector<std::uint64_t> stage_items, stage_calls;
+  double kernel_seconds = 0;
+  std::uint64_t kernel_items = 0;
+  double elastic = 0;
+  // active pairs for analysis views (sampling steps only)
+  std::vector<std::uint32_t> vi, vj;
+  std::vector<std::uint8_t> vw;
+  std::vector<double> vgap, vfn;
+  std::exception_ptr error;  // exceptions must not leave an OpenMP region
+
+  void reserve(std::size_t hist_stride, std::size_t nstages) {
+    for (auto *v : {&i, &j, &slot}) v->resize(kBatch);
+    for (auto *v : {&gap, &nx, &ny, &nz, &vn, &vtx, &vty, &vtz, &wrx, &wry, &wrz, &rad_i,
+                    &rad_j, &r_eff, &m_eff, &fn, &ftx, &fty, &ftz, &tqx, &tqy, &tqz, &e_el})
+      v->resize(kBatch);
+    hist.resize(kBatch * std::max<std::size_t>(hist_stride, 1));
+    stage_seconds.assign(nstages, 0);
+    stage_items.assign(nstages, 0);
+    stage_calls.assign(nstages, 0);
+  }
+};
+
+Simulation::Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt)
+    : scene_(scene), out_(out), opt_(opt) {
+  nthreads_ = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  omp_set_num_threads(nthreads_);
+  dt_ = scene.dt;
+  gx_ = scene.gravity[0];
+  gy_ = scene.gravity[1];
+  gz_ = scene.gravity[2];
+
+  // walls: contact walls and outlet faces
+  for (const Wall &w : scene.walls) {
+    PlaneWall pw{w.point[0], w.point[1], w.point[2], w.normal[0], w.normal[1], w.normal[2]};
+    wb_wall_view v{};
+    v.name = w.name.c_str();
+    for (int d = 0; d < 3; ++d) {
+      v.point[d] = w.point[static_cast<std::size_t>(d)];
+      v.normal[d] = w.normal[static_cast<std::size_t>(d)];
+    }
+    v.friction = w.friction ? *w.friction : kNaN;
+    v.is_outlet = w.outlet ? 1 : 0;
+    wall_views_.push_back(v);
+    if (w.outlet) {
+      any_outlet_ = true;
+      outlets_.push_back(pw);
+    } else {
+      walls_.push_back(pw);
+      wall_names_.push_back(w.name);
+      wall_friction_.push_back(v.friction);
+    }
+  }
+
+  // pair stages in pipeline order; absent effects are simply not built
+  const wb_host *host = out ? out->host() : null_host();
+  auto add_stage = [&](const std::optional<ModelChoice> &mc, const char *name) {
+    if (!mc) return;
+    PairStage st;
+    st.name = name;
+    st.instance = std::make_unique<ModelInstance>(*mc->model, mc->params, host);
+    st.hist_offset = hist_stride_;
+    hist_stride_ += st.instance->desc().history_slots;
+    if (st.instance->desc().fields_read & WB_FIELD_ROLLING_VELOCITY) need_roll_ = true;
+    st.timer = timers_.add(name);
+    stages_.push_back(std::move(st));
+  };
+  t_neigh_ = timers_.add("neighbour");
+  t_pairs_ = timers_.add("pairs.kernel");
+  add_stage(scene.contact_normal, "contact.normal");
+  add_stage(scene.contact_tangential, "contact.tangential");
+  add_stage(scene.rolling, "rolling");
+  if (!scene.body_forces.empty()) t_body_ = timers_.add("body_forces");
+  t_integrate_ = timers_.add("integrate");
+  for (const ModelChoice &mc : scene.analysis) {
+    AnalysisStage a;
+    a.name = "analysis." + mc.name;
+    a.instance = std::make_unique<ModelInstance>(*mc.model, mc.params, host);
+    a.start = mc.start;
+    a.every = mc.every;
+    a.next = mc.start;
+    a.timer = timers_.add(a.name);
+    analysis_.push_back(std::move(a));
+  }
+
+  insert_particles(scene, walls_, p_);
+
+  double range = 0, rmax = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k) rmax = std::max(rmax, p_.radius[k]);
+  for (const PairStage &st : stages_)
+    if (st.instance->desc().interaction_range)
+      range = std::max(range, st.instance->desc().interaction_range(st.instance->self(), rmax, rmax));
+  NeighbourSettings ns;
+  ns.skin = scene.skin;
+  ns.range = range;
+  ns.max_radius = rmax;
+  for (int d = 0; d < 3; ++d) {
+    ns.lo[d] = scene.domain.lo[static_cast<std::size_t>(d)];
+    ns.hi[d] = scene.domain.hi[static_cast<std::size_t>(d)];
+  }
+  nl_.configure(ns, hist_stride_, hist_stride_);
+  {
+    std::vector<std::uint32_t> order;
+    if (scene.sort_every > 0) order = nl_.cell_order(p_);
+    if (!order.empty()) p_.reorder(order);
+    nl_.build(p_, walls_, nullptr);
+  }
+  ranges_ = nl_.balanced_ranges(nthreads_);
+  scratch_.resize(static_cast<std::size_t>(nthreads_));
+  for (auto &s : scratch_) {
+    s = std::make_unique<ThreadScratch>();
+    s->reserve(hist_stride_, stages_.size());
+  }
+  check_time_step();
+  compute_forces();
+  check_finite();
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::check_time_step() {
+  double mmin = std::numeric_limits<double>::infinity(), rmin = mmin;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    mmin = std::min(mmin, p_.mass[k]);
+    rmin = std::min(rmin, p_.radius[k]);
+  }
+  dt_report_ = nlohmann::json::object();
+  dt_report_["dt"] = dt_;
+  nlohmann::json limits = nlohmann::json::array();
+  double best = std::numeric_limits<double>::infinity();
+  std::string best_model;
+  if (p_.size() > 0) {
+    for (const PairStage &st : stages_) {
+      const auto &d = st.instance->desc();
+      if (!d.time_scale) continue;
+      double steps = 1;
+      const double ts = d.time_scale(st.instance->self(), mmin, rmin, &steps);
+      if (!(ts > 0) || !std::isfinite(ts)) continue;
+      const double lim = ts / std::max(steps, 1.0);
+      limits.push_back({{"stage", st.name}, {"model", st.instance->label()}, {"time_scale", ts},
+                        {"steps_wanted", steps}, {"dt_limit", lim}});
+      if (lim < best) {
+        best = lim;
+        best_model = st.instance->label();
+      }
+    }
+  }
+  dt_report_["limits"] = limits;
+  if (std::isfinite(best)) {
+    dt_report_["dt_limit"] = best;
+    dt_report_["dt_over_limit"] = dt_ / best;
+    if (dt_ > best)
+      spdlog::warn("time step {:.3g} s exceeds the stable limit {:.3g} s of {} ({}x)", dt_, best,
+                   best_model, dt_ / best);
+    else
+      spdlog::info("time step {:.3g} s = {:.3f} of the limit {:.3g} s ({})", dt_, dt_ / best, best,
+                   best_model);
+  }
+}
+
+// ---- pair pass -----------------------------------------------------------------------
+namespace {
+struct PairGeometryIn {
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *rad, *mass;
+};
+}  // namespace
+
+void Simulation::pair_pass(bool walls, bool diagnose) {
+  PairRows &rows = walls ? nl_.wall_pairs() : nl_.particle_pairs();
+  const std::size_t n = p_.size();
+  const std::size_t stride = hist_stride_;
+  const double range = nl_.settings().range;
+  const bool want_energy = want_pairs_in_view_;
+  const bool want_view = want_pairs_in_view_;
+  const bool roll = need_roll_;
+  ParticleStore &P = p_;
+  const std::vector<PlaneWall> &W = walls_;
+
+#pragma omp parallel num_threads(nthreads_)
+  {
+    const int t = omp_get_thread_num();
+    ThreadScratch &S = *scratch_[static_cast<std::size_t>(t)];
+    S.error = nullptr;
+    try {
+    const auto t0 = Timers::clock::now();
+    double stage_time = 0;
+    const std::size_t rb = ranges_[static_cast<std::size_t>(t)];
+    const std::size_t re = ranges_[static_cast<std::size_t>(t) + 1];
+    double *__restrict fx = t == 0 ? P.fx.data() : S.fx.data();
+    double *__restrict fy = t == 0 ? P.fy.data() : S.fy.data();
+    double *__restrict fz = t == 0 ? P.fz.data() : S.fz.data();
+    double *__restrict tx = t == 0 ? P.tx.data() : S.tx.data();
+    double *__restrict ty = t == 0 ? P.ty.data() : S.ty.data();
+    double *__restrict tz = t == 0 ? P.tz.data() : S.tz.data();
+    const double *__restrict x = P.x.data(), *__restrict y = P.y.data(), *__restrict z = P.z.data();
+    const double *__restrict vx = P.vx.data(), *__restrict vy = P.vy.data(), *__restrict vz = P.vz.data();
+    const double *__restrict wx = P.wx.data(), *__restrict wy = P.wy.data(), *__restrict wz = P.wz.data();
+    const double *__restrict rad = P.radius.data(), *__restrict mass = P.mass.data();
+    const std::uint32_t *__restrict rowp = rows.row.data();
+    const std::uint32_t *__restrict col = rows.col.data();
+    double *__restrict lhist = rows.hist.data();
+    std::size_t lo = t == 0 ? 0 : n, hi = 0;
+
+    wb_pair_batch b{};
+    b.is_wall = walls ? 1 : 0;
+    b.dt = dt_;
+    b.i = S.i.data();
+    b.j = S.j.data();
+    b.gap = S.gap.data();
+    b.nx = S.nx.data();
+    b.ny = S.ny.data();
+    b.nz = S.nz.data();
+    b.vn = S.vn.data();
+    b.vtx = S.vtx.data();
+    b.vty = S.vty.data();
+    b.vtz = S.vtz.data();
+    if (roll) {
+      b.wrx = S.wrx.data();
+      b.wry = S.wry.data();
+      b.wrz = S.wrz.data();
+    }
+    b.rad_i = S.rad_i.data();
+    b.rad_j = S.rad_j.data();
+    b.r_eff = S.r_eff.data();
+    b.m_eff = S.m_eff.data();
+    b.wall_friction = walls ? wall_friction_.data() : nullptr;
+    b.hist_stride = stride;
+    b.fn = S.fn.data();
+    b.ftx = S.ftx.data();
+    b.fty = S.fty.data();
+    b.ftz = S.ftz.data();
+    b.tqx = S.tqx.data();
+    b.tqy = S.tqy.data();
+    b.tqz = S.tqz.data();
+    b.e_elastic = want_energy ? S.e_el.data() : nullptr;
+
+    auto flush = [&](std::size_t k) {
+      if (k == 0) return;
+      b.n = k;
+      std::fill_n(S.fn.data(), k, 0.0);
+      std::fill_n(S.ftx.data(), k, 0.0);
+      std::fill_n(S.fty.data(), k, 0.0);
+      std::fill_n(S.ftz.data(), k, 0.0);
+      std::fill_n(S.tqx.data(), k, 0.0);
+      std::fill_n(S.tqy.data(), k, 0.0);
+      std::fill_n(S.tqz.data(), k, 0.0);
+      if (want_energy) std::fill_n(S.e_el.data(), k, 0.0);
+      for (std::size_t s = 0; s < stages_.size(); ++s) {
+        const PairStage &st = stages_[s];
+        b.hist = S.hist.data() + st.hist_offset;
+        wb_error err{};
+        const auto s0 = Timers::clock::now();
+        const int rc = st.instance->desc().compute_pairs(st.instance->self(), &b, &err);
+        const double dts = seconds_since(s0);
+        stage_time += dts;
+        S.stage_seconds[s] += dts;
+        S.stage_items[s] += k;
+        S.stage_calls[s] += 1;
+        if (rc != 0) {
+          throw PluginError(st.name + " model " + st.instance->label() + " reported an error at step " +
+                            std::to_string(step_) + ": " + err.message);
+        }
+        if (diagnose) {
+          for (std::size_t q = 0; q < k; ++q) {
+            const double v = S.fn[q] + S.ftx[q] + S.fty[q] + S.ftz[q] + S.tqx[q] + S.tqy[q] + S.tqz[q];
+            if (!std::isfinite(v)) {
+              std::ostringstream m;
+              m << "non-finite force at step " << step_ << " (t = " << time_ << " s) in stage "
+                << st.name << " (" << st.instance->label() << ") on the pair particle id "
+                << P.id[S.i[q]] << " - "
+                << (walls ? "wall '" + wall_names_[S.j[q]] + "'" : "particle id " + std::to_string(P.id[S.j[q]]))
+                << ": gap = " << S.gap[q] << " m, vn = " << S.vn[q] << " m/s, fn = " << S.fn[q]
+                << " N, ft = (" << S.ftx[q] << ", " << S.fty[q] << ", " << S.ftz[q] << ") N";
+              throw NonFiniteError(m.str());
+            }
+          }
+        }
+      }
+      // history back into the list; forces and torques into the particles
+      for (std::size_t q = 0; q < k; ++q) {
+        if (stride)
+          std::copy_n(&S.hist[q * stride], stride, &lhist[static_cast<std::size_t>(S.slot[q]) * stride]);
+        const std::uint32_t a = S.i[q];
+        const double fnq = S.fn[q];
+        const double Fx = -fnq * S.nx[q] + S.ftx[q];
+        const double Fy = -fnq * S.ny[q] + S.fty[q];
+        const double Fz = -fnq * S.nz[q] + S.ftz[q];
+        // n x ft: the lever of the tangential force
+        const double cx = S.ny[q] * S.ftz[q] - S.nz[q] * S.fty[q];
+        const double cy = S.nz[q] * S.ftx[q] - S.nx[q] * S.ftz[q];
+        const double cz = S.nx[q] * S.fty[q] - S.ny[q] * S.ftx[q];
+        const double ra = S.rad_i[q];
+        fx[a] += Fx;
+        fy[a] += Fy;
+        fz[a] += Fz;
+        tx[a] += ra * cx + S.tqx[q];
+        ty[a] += ra * cy + S.tqy[q];
+        tz[a] += ra * cz + S.tqz[q];
+        if (!walls) {
+          const std::uint32_t c = S.j[q];
+          const double rc = S.rad_j[q];
+          fx[c] -= Fx;
+          fy[c] -= Fy;
+          fz[c] -= Fz;
+          tx[c] += rc * cx - S.tqx[q];
+          ty[c] += rc * cy - S.tqy[q];
+          tz[c] += rc * cz - S.tqz[q];
+          lo = std::min<std::size_t>(lo, c);
+          hi = std::max<std::size_t>(hi, c + 1);
+        }
+        lo = std::min<std::size_t>(lo, a);
+        hi = std::max<std::size_t>(hi, a + 1);
+      }
+      if (want_energy)
+        for (std::size_t q = 0; q < k; ++q) S.elastic += S.e_el[q];
+      if (want_view) {
+        for (std::size_t q = 0; q < k; ++q) {
+          S.vi.push_back(S.i[q]);
+          S.vj.push_back(S.j[q]);
+          S.vw.push_back(walls ? 1 : 0);
+          S.vgap.push_back(S.gap[q]);
+          S.vfn.push_back(S.fn[q]);
+        }
+      }
+      S.kernel_items += k;
+    };
+
+    std::size_t k = 0;
+    for (std::size_t a = rb; a < re; ++a) {
+      const double xa = x[a], ya = y[a], za = z[a], ra = rad[a];
+      const double vxa = vx[a], vya = vy[a], vza = vz[a];
+      const double wxa = wx[a], wya = wy[a], wza = wz[a];
+      for (std::uint32_t q = rowp[a]; q < rowp[a + 1]; ++q) {
+        const std::uint32_t c = col[q];
+        double nxq, nyq, nzq, gap, rc, meff, reff;
+        double vrx, vry, vrz;
+        if (!walls) {
+          const double dx = x[c] - xa, dy = y[c] - ya, dz = z[c] - za;
+          rc = rad[c];
+          const double cut = ra + rc + range;
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          if (d2 >= cut * cut) {
+            if (stride) std::fill_n(&lhist[static_cast<std::size_t>(q) * stride], stride, 0.0);
+            continue;
+          }
+          const double dist = std::sqrt(d2);
+          const double inv = 1.0 / dist;
+          nxq = dx * inv;
+          nyq = dy * inv;
+          nzq = dz * inv;
+          gap = dist - ra - rc;
+          // contact-point relative velocity: v_i - v_j + (R_i w_i + R_j w_j) x n
+          const double sx = ra * wxa + rc * wx[c], sy = ra * wya + rc * wy[c], sz = ra * wza + rc * wz[c];
+          vrx = vxa - vx[c] + (sy * nzq - sz * nyq);
+          vry = vya - vy[c] + (sz * nxq - sx * nzq);
+          vrz = vza - vz[c] + (sx * nyq - sy * nxq);
+          meff = mass[a] * mass[c] / (mass[a] + mass[c]);
+          reff = ra * rc / (ra + rc);
+        } else {
+          const PlaneWall &w = W[c];
+          const double dist = (xa - w.px) * w.nx + (ya - w.py) * w.ny + (za - w.pz) * w.nz;
+          gap = dist - ra;
+          if (gap >= range) {
+            if (stride) std::fill_n(&lhist[static_cast<std::size_t>(q) * stride], stride, 0.0);
+            continue;
+          }
+          // normal from the particle towards the wall
+          nxq = -w.nx;
+          nyq = -w.ny;
+          nzq = -w.nz;
+          rc = 0;
+          const double sx = ra * wxa, sy = ra * wya, sz = ra * wza;
+          vrx = vxa + (sy * nzq - sz * nyq);
+          vry = vya + (sz * nxq - sx * nzq);
+          vrz = vza + (sx * nyq - sy * nxq);
+          meff = mass[a];
+          reff = ra;
+        }
+        const double vnq = vrx * nxq + vry * nyq + vrz * nzq;
+        S.i[k] = static_cast<std::uint32_t>(a);
+        S.j[k] = c;
+        S.slot[k] = q;
+        S.gap[k] = gap;
+        S.nx[k] = nxq;
+        S.ny[k] = nyq;
+        S.nz[k] = nzq;
+        S.vn[k] = vnq;
+        S.vtx[k] = vrx - vnq * nxq;
+        S.vty[k] = vry - vnq * nyq;
+        S.vtz[k] = vrz - vnq * nzq;
+        if (roll) {
+          S.wrx[k] = wxa - (walls ? 0.0 : wx[c]);
+          S.wry[k] = wya - (walls ? 0.0 : wy[c]);
+          S.wrz[k] = wza - (walls ? 0.0 : wz[c]);
+        }
+        S.rad_i[k] = ra;
+        S.rad_j[k] = rc;
+        S.r_eff[k] = reff;
+        S.m_eff[k] = meff;
+        if (stride) std::copy_n(&lhist[static_cast<std::size_t>(q) * stride], stride, &S.hist[k * stride]);
+        if (++k == kBatch) {
+          flush(k);
+          k = 0;
+        }
+      }
+    }
+    flush(k);
+    S.touched_lo = lo;
+    S.touched_hi = hi;
+    S.kernel_seconds += seconds_since(t0) - stage_time;
+    } catch (...) {
+      S.error = std::current_exception();
+    }
+  }
+  for (auto &sp : scratch_)
+    if (sp->error) std::rethrow_exception(sp->error);
+}
+
+void Simulation::compute_forces() {
+  const std::size_t n = p_.size();
+  std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
+  std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
+  std::fill(p_.fz.begin(), p_.fz.end(), 0.0);
+  std::fill(p_.tx.begin(), p_.tx.end(), 0.0);
+  std::fill(p_.ty.begin(), p_.ty.end(), 0.0);
+  std::fill(p_.tz.begin(), p_.tz.end(), 0.0);
+  for (std::size_t t = 1; t < scratch_.size(); ++t) {
+    ThreadScratch &S = *scratch_[t];
+    for (auto *v : {&S.fx, &S.fy, &S.fz, &S.tx, &S.ty, &S.tz}) v->assign(n, 0.0);
+  }
+  for (auto &s : scratch_) {
+    s->elastic = 0;
+    s->vi.clear();
+    s->vj.clear();
+    s->vw.clear();
+    s->vgap.clear();
+    s->vfn.clear();
+  }
+  if (!stages_.empty()) {
+    pair_pass(false, false);
+    if (!walls_.empty()) pair_pass(true, false);
+  }
+  // deterministic reduction: thread 1..T-1 buffers added in order over their windows
+  for (std::size_t t = 1; t < scratch_.size(); ++t) {
+    ThreadScratch &S = *scratch_[t];
+    for (std::size_t a = S.touched_lo; a < S.touched_hi; ++a) {
+      p_.fx[a] += S.fx[a];
+      p_.fy[a] += S.fy[a];
+      p_.fz[a] += S.fz[a];
+      p_.tx[a] += S.tx[a];
+      p_.ty[a] += S.ty[a];
+      p_.tz[a] += S.tz[a];
+    }
+  }
+  double el = 0;
+  for (auto &s : scratch_) el += s->elastic;
+  elastic_energy_ = el;
+  for (auto &s : scratch_) {
+    for (std::size_t st = 0; st < stages_.size(); ++st) {
+      timers_.record(stages_[st].timer, s->stage_seconds[st], s->stage_items[st], s->stage_calls[st]);
+      s->stage_seconds[st] = 0;
+      s->stage_items[st] = 0;
+      s->stage_calls[st] = 0;
+    }
+    timers_.record(t_pairs_, s->kernel_seconds, s->kernel_items, 0);
+    s->kernel_seconds = 0;
+    s->kernel_items = 0;
+  }
+  if (want_pairs_in_view_) {
+    view_pi_.clear();
+    view_pj_.clear();
+    view_wall_.clear();
+    view_gap_.clear();
+    view_fn_.clear();
+    for (auto &s : scratch_) {
+      view_pi_.insert(view_pi_.end(), s->vi.begin(), s->vi.end());
+      view_pj_.insert(view_pj_.end(), s->vj.begin(), s->vj.end());
+      view_wall_.insert(view_wall_.end(), s->vw.begin(), s->vw.end());
+      view_gap_.insert(view_gap_.end(), s->vgap.begin(), s->vgap.end());
+      view_fn_.insert(view_fn_.end(), s->vfn.begin(), s->vfn.end());
+    }
+  }
+  if (t_body_ >= 0) {
+    ScopedTimer tm(timers_, t_body_, n);
+    double work = 0;
+    for (const BodyForce &bf : scene_.body_forces) {
+      for (std::size_t a = 0; a < n; ++a) {
+        if (p_.x[a] < bf.region.lo[0] || p_.x[a] > bf.region.hi[0] || p_.y[a] < bf.region.lo[1] ||
+            p_.y[a] > bf.region.hi[1] || p_.z[a] < bf.region.lo[2] || p_.z[a] > bf.region.hi[2])
+          continue;
+        const double m = p_.mass[a];
+        p_.fx[a] += m * bf.acceleration[0];
+        p_.fy[a] += m * bf.acceleration[1];
+        p_.fz[a] += m * bf.acceleration[2];
+        work += m * (bf.acceleration[0] * p_.vx[a] + bf.acceleration[1] * p_.vy[a] +
+                     bf.acceleration[2] * p_.vz[a]);
+      }
+    }
+    work_external_ += work * dt_;
+  }
+}
+
+void Simulation::check_finite() {
+  const std::size_t n = p_.size();
+  double s = 0;
+  const double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
+  const double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
+#pragma omp simd reduction(+ : s)
+  for (std::size_t a = 0; a < n; ++a) s += fx[a] + fy[a] + fz[a] + tx[a] + ty[a] + tz[a];
+  if (!std::isfinite(s)) diagnose_non_finite();
+}
+
+void Simulation::diagnose_non_finite() {
+  // Re-run the pair stages on the same state with a check after every stage: the first
+  // non-finite output names the stage and the pair. Cost only on the failure path.
+  for (auto &sp : scratch_) sp->vi.clear();
+  if (!stages_.empty()) {
+    pair_pass(false, true);
+    if (!walls_.empty()) pair_pass(true, true);
+  }
+  for (std::size_t a = 0; a < p_.size(); ++a) {
+    const double v[] = {p_.x[a], p_.y[a], p_.z[a], p_.vx[a], p_.vy[a], p_.vz[a], p_.wx[a],
+                        p_.wy[a], p_.wz[a], p_.fx[a], p_.fy[a], p_.fz[a], p_.tx[a], p_.ty[a], p_.tz[a]};
+    for (double q : v) {
+      if (!std::isfinite(q)) {
+        std::ostringstream m;
+        m << "non-finite state at step " << step_ << " (t = " << time_ << " s) in stage integrate: particle id "
+          << p_.id[a] << " at (" << p_.x[a] << ", " << p_.y[a] << ", " << p_.z[a] << ") m, velocity ("
+          << p_.vx[a] << ", " << p_.vy[a] << ", " << p_.vz[a] << ") m/s, force (" << p_.fx[a] << ", "
+          << p_.fy[a] << ", " << p_.fz[a] << ") N";
+        throw NonFiniteError(m.str());
+      }
+    }
+  }
+  throw NonFiniteError("non-finite values at step " + std::to_string(step_) + " but no stage reproduced them");
+}
+
+void Simulation::remove_outlet_crossings(std::vector<std::uint32_t> &order) {
+  const std::size_t n = p_.size();
+  order.clear();
+  std::size_t gone = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    bool out = false;
+    for (const PlaneWall &w : outlets_)
+      out |= (p_.x[a] - w.px) * w.nx + (p_.y[a] - w.py) * w.ny + (p_.z[a] - w.pz) * w.nz < 0;
+    if (out)
+      ++gone;
+    else
+      order.push_back(static_cast<std::uint32_t>(a));
+  }
+  if (gone == 0) order.clear();
+  removed_ += gone;
+}
+
+void Simulation::rebuild_if_needed() {
+  std::vector<std::uint32_t> order;
+  if (any_outlet_) remove_outlet_crossings(order);
+  const bool removal = !order.empty();
+  if (!removal && !nl_.needs_rebuild(p_)) return;
+  ScopedTimer tm(timers_, t_neigh_, p_.size());
+  if (removal) {
+    p_.reorder(order);
+  } else if (scene_.sort_every > 0 && step_ - last_sort_ >= static_cast<std::uint64_t>(scene_.sort_every)) {
+    order = nl_.cell_order(p_);
+    p_.reorder(order);
+    last_sort_ = step_;
+  }
+  nl_.build(p_, walls_, order.empty() ? nullptr : &order);
+  ranges_ = nl_.balanced_ranges(nthreads_);
+}
+
+void Simulation::step() {
+  const std::size_t n0 = p_.size();
+  const double h = 0.5 * dt_;
+  // analysis due at the end of this step? then collect what its view needs
+  want_pairs_in_view_ = false;
+  for (const AnalysisStage &a : analysis_)
+    if (time_ + dt_ >= a.next - 1e-9 * dt_) want_pairs_in_view_ = true;
+  {
+    ScopedTimer tm(timers_, t_integrate_, n0);
+    double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
+    double *__restrict vx = p_.vx.data(), *__restrict vy = p_.vy.data(), *__restrict vz = p_.vz.data();
+    double *__restrict wx = p_.wx.data(), *__restrict wy = p_.wy.data(), *__restrict wz = p_.wz.data();
+    const double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
+    const double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
+    const double *__restrict im = p_.inv_mass.data(), *__restrict ii = p_.inv_inertia.data();
+    const double gx = gx_, gy = gy_, gz = gz_, dt = dt_;
+#pragma omp parallel for simd schedule(static) num_threads(nthreads_)
+    for (std::size_t a = 0; a < n0; ++a) {
+      vx[a] += h * (fx[a] * im[a] + gx);
+      vy[a] += h * (fy[a] * im[a] + gy);
+      vz[a] += h * (fz[a] * im[a] + gz);
+      wx[a] += h * tx[a] * ii[a];
+      wy[a] += h * ty[a] * ii[a];
+      wz[a] += h * tz[a] * ii[a];
+      x[a] += dt * vx[a];
+      y[a] += dt * vy[a];
+      z[a] += dt * vz[a];
+    }
+  }
+  rebuild_if_needed();
+  compute_forces();
+  const std::size_t n = p_.size();
+  double check = 0;
+  {
+    ScopedTimer tm(timers_, t_integrate_, 0);
+    double *__restrict vx = p_.vx.data(), *__restrict vy = p_.vy.data(), *__restrict vz = p_.vz.data();
+    double *__restrict wx = p_.wx.data(), *__restrict wy = p_.wy.data(), *__restrict wz = p_.wz.data();
+    const double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
+    const double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
+    const double *__restrict im = p_.inv_mass.data(), *__restrict ii = p_.inv_inertia.data();
+    const double gx = gx_, gy = gy_, gz = gz_;
+#pragma omp parallel for simd schedule(static) reduction(+ : check) num_threads(nthreads_)
+    for (std::size_t a = 0; a < n; ++a) {
+      vx[a] += h * (fx[a] * im[a] + gx);
+      vy[a] += h * (fy[a] * im[a] + gy);
+      vz[a] += h * (fz[a] * im[a] + gz);
+      wx[a] += h * tx[a] * ii[a];
+      wy[a] += h * ty[a] * ii[a];
+      wz[a] += h * tz[a] * ii[a];
+      check += vx[a] + vy[a] + vz[a] + wx[a] + wy[a] + wz[a];
+    }
+  }
+  time_ += dt_;
+  ++step_;
+  if (!std::isfinite(check)) diagnose_non_finite();
+}
+
+wb_state_view Simulation::make_view(bool final_call) {
+  wb_state_view v{};
+  v.time = time_;
+  v.dt = dt_;
+  v.step = step_;
+  v.n = p_.size();
+  v.id = p_.id.data();
+  v.x = p_.x.data();
+  v.y = p_.y.data();
+  v.z = p_.z.data();
+  v.vx = p_.vx.data();
+  v.vy = p_.vy.data();
+  v.vz = p_.vz.data();
+  v.wx = p_.wx.data();
+  v.wy = p_.wy.data();
+  v.wz = p_.wz.data();
+  v.fx = p_.fx.data();
+  v.fy = p_.fy.data();
+  v.fz = p_.fz.data();
+  v.radius = p_.radius.data();
+  v.mass = p_.mass.data();
+  v.inertia = p_.inertia.data();
+  v.set = p_.set.data();
+  v.gravity[0] = gx_;
+  v.gravity[1] = gy_;
+  v.gravity[2] = gz_;
+  for (int d = 0; d < 3; ++d) {
+    v.domain_lo[d] = scene_.domain.lo[static_cast<std::size_t>(d)];
+    v.domain_hi[d] = scene_.domain.hi[static_cast<std::size_t>(d)];
+  }
+  v.n_walls = wall_views_.size();
+  v.walls = wall_views_.data();
+  v.n_pairs = view_pi_.size();
+  v.pair_i = view_pi_.data();
+  v.pair_j = view_pj_.data();
+  v.pair_is_wall = view_wall_.data();
+  v.pair_gap = view_gap_.data();
+  v.pair_fn = view_fn_.data();
+  v.elastic_energy = elastic_energy_;
+  v.work_external = work_external_;
+  v.removed = removed_;
+  timers_.fill_views(view_timings_);
+  v.n_timings = view_timings_.size();
+  v.timings = view_timings_.data();
+  v.final_call = final_call ? 1 : 0;
+  return v;
+}
+
+void Simulation::run_analysis(bool final_call) {
+  for (AnalysisStage &a : analysis_) {
+    if (!final_call && time_ < a.next - 1e-9 * dt_) continue;
+    const auto t0 = Timers::clock::now();
+    wb_state_view v = make_view(final_call);
+    v.wall_seconds = wall_seconds_;
+    const char *obs = nullptr;
+    wb_error err{};
+    if (a.instance->desc().analyze(a.instance->self(), &v, &obs, &err) != 0)
+      throw PluginError(a.name + " (" + a.instance->label() + ") failed at step " +
+                        std::to_string(step_) + ": " + err.message);
+    if (obs) a.observables = obs;
+    if (a.every > 0) {
+      // next sample time on the grid start + k * every, strictly after now
+      const double k = std::floor((time_ - a.start) / a.every + 1e-9) + 1;
+      a.next = a.start + k * a.every;
+    } else {
+      a.next = time_;
+    }
+    timers_.record(a.timer, seconds_since(t0), v.n);
+  }
+}
+
+nlohmann::json Simulation::run() {
+  const auto t0 = Timers::clock::now();
+  const std::size_t n_initial = p_.size();
+  const auto nsteps = static_cast<std::uint64_t>(std::llround(scene_.end / dt_));
+  double particle_steps = 0;
+  auto last_progress = t0;
+  const bool tty_progress = opt_.progress;
+  run_analysis(false);  // t = 0 samples
+  while (step_ < nsteps) {
+    step();
+    particle_steps += static_cast<double>(p_.size());
+    wall_seconds_ = seconds_since(t0);
+    if (!analysis_.empty()) run_analysis(false);
+    if (tty_progress && seconds_since(last_progress) >= opt_.progress_interval) {
+      last_progress = Timers::clock::now();
+      const double rate = static_cast<double>(step_) / wall_seconds_;
+      const double eta = static_cast<double>(nsteps - step_) / std::max(rate, 1e-30);
+      std::fprintf(stderr, "\r  t = %.4f / %.4f s   step %llu   %.0f steps/s   %.2f M particle-steps/s   ETA %02d:%02d:%02d ",
+                   time_, scene_.end, static_cast<unsigned long long>(step_), rate,
+                   particle_steps / wall_seconds_ * 1e-6, static_cast<int>(eta / 3600),
+                   static_cast<int>(eta / 60) % 60, static_cast<int>(eta) % 60);
+      std::fflush(stderr);
+    }
+    if (out_ && seconds_since(last_flush_) > 10.0) {
+      out_->flush();
+      last_flush_ = Timers::clock::now();
+    }
+  }
+  if (tty_progress) std::fprintf(stderr, "\n");
+  const double loop_seconds = seconds_since(t0);
+  wall_seconds_ = loop_seconds;
+  run_analysis(true);
+
+  nlohmann::json s;
+  s["status"] = "completed";
+  s["steps"] = step_;
+  s["simulated_time"] = time_;
+  s["particles"] = p_.size();
+  s["particles_initial"] = n_initial;
+  s["particles_removed"] = removed_;
+  s["threads"] = nthreads_;
+  s["wall_seconds"] = loop_seconds;
+  s["particle_steps_per_second"] = loop_seconds > 0 ? particle_steps / loop_seconds : 0.0;
+  s["neighbour_builds"] = nl_.builds();
+  s["neighbour_pairs"] = nl_.particle_pairs().pairs();
+  s["stages"] = timers_.to_json();
+  s["time_step"] = dt_report_;
+  nlohmann::json obs = nlohmann::json::object();
+  for (const AnalysisStage &a : analysis_) {
+    if (a.observables.empty()) continue;
+    try {
+      obs[a.instance->model().desc->name] = nlohmann::json::parse(a.observables);
+    } catch (const std::exception &e) {
+      throw PluginError(a.name + " returned observables that are not JSON: " + e.what());
+    }
+  }
+  s["observables"] = obs;
+  return s;
+}
+
+}  // namespace wetbed
