@@ -1,8 +1,12 @@
 // wetbed_contact: the contact-law family (normal, tangential and rolling laws).
 // Each law lives in its own header, named by role; this file only holds the parameter
 // tables and the descriptor table.
+#include "normal_hertz.hpp"
 #include "normal_linear_spring_dashpot.hpp"
+#include "rolling_constant.hpp"
+#include "rolling_epsd.hpp"
 #include "tangential_coulomb_history.hpp"
+#include "tangential_mindlin.hpp"
 
 #include <wetbed/plugin_sdk.hpp>
 
@@ -42,6 +46,52 @@ const wb_param kCoulombHistoryParams[] = {
            "tangential dashpot eta_t = 2 damping_ratio sqrt(k m_eff); 0: no dashpot"),
 };
 
+constexpr const char *kWallFrictionDoc =
+    "friction against walls; null: same as friction. A wall's own friction in the scene "
+    "overrides it";
+
+const wb_param kHertzParams[] = {
+    number("youngs_modulus", "Pa", 0, kInf, nullptr,
+           "Young's modulus E of the particle material", true),
+    number("poisson_ratio", "1", 0, 0.5, nullptr, "Poisson ratio nu of the particle material",
+           false, true),
+    number("restitution", "1", 0, 1, nullptr,
+           "restitution e setting the Tsuji dashpot (beta = ln e / sqrt(ln^2 e + pi^2))",
+           true),
+    flag("tensile_clip", "true", kTensileClipDoc),
+};
+
+const wb_param kMindlinParams[] = {
+    number("youngs_modulus", "Pa", 0, kInf, nullptr,
+           "Young's modulus E of the particle material (use the normal law's value)", true),
+    number("poisson_ratio", "1", 0, 0.5, nullptr, "Poisson ratio nu of the particle material",
+           false, true),
+    number("friction", "1", 0, kInf, nullptr,
+           "Coulomb sliding friction coefficient between particles"),
+    number("wall_friction", "1", 0, kInf, "null", kWallFrictionDoc),
+    number("restitution", "1", 0, 1, nullptr,
+           "restitution e setting the tangential Tsuji dashpot (S_t = 8 G* sqrt(R* delta))",
+           true),
+};
+
+const wb_param kRollingConstantParams[] = {
+    number("friction", "1", 0, kInf, nullptr,
+           "rolling friction coefficient mu_r (torque mu_r r_eff fn), dimensionless"),
+    number("wall_friction", "1", 0, kInf, "null", kWallFrictionDoc),
+};
+
+const wb_param kRollingEpsdParams[] = {
+    number("friction", "1", 0, kInf, nullptr,
+           "rolling friction coefficient mu_r (limit torque mu_r r_eff fn), dimensionless"),
+    number("k_n", "N/m", 0, kInf, nullptr,
+           "normal contact stiffness used for the rolling stiffness k_r = 2.25 k_n mu_r^2 "
+           "r_eff^2 (Ai et al. 2011); for Hertz use its stiffness at a typical overlap",
+           true),
+    number("damping_ratio", "1", 0, kInf, "0.3",
+           "rolling dashpot C_r = 2 damping_ratio sqrt(I_r k_r) (Ai et al. use 0.3)"),
+    number("wall_friction", "1", 0, kInf, "null", kWallFrictionDoc),
+};
+
 const wb_model_desc kModels[] = {
     wb::sdk::pair_model<wb::contact::LinearSpringDashpot>(
         WB_STAGE_CONTACT_NORMAL, "linear_spring_dashpot", "1.0.0",
@@ -50,6 +100,17 @@ const wb_model_desc kModels[] = {
         WB_STAGE_CONTACT_TANGENTIAL, "coulomb_history", "1.0.0",
         wb::contact::kCoulombHistoryDoc, kCoulombHistoryParams, 0,
         wb::contact::CoulombHistory::kSlots),
+    wb::sdk::pair_model<wb::contact::Hertz>(WB_STAGE_CONTACT_NORMAL, "hertz", "1.0.0",
+                                            wb::contact::kHertzDoc, kHertzParams),
+    wb::sdk::pair_model<wb::contact::Mindlin>(WB_STAGE_CONTACT_TANGENTIAL, "mindlin", "1.0.0",
+                                              wb::contact::kMindlinDoc, kMindlinParams, 0,
+                                              wb::contact::Mindlin::kSlots),
+    wb::sdk::pair_model<wb::contact::RollingConstant>(
+        WB_STAGE_ROLLING, "rolling_constant", "1.0.0", wb::contact::kRollingConstantDoc,
+        kRollingConstantParams, WB_FIELD_ROLLING_VELOCITY, 0),
+    wb::sdk::pair_model<wb::contact::RollingEpsd>(
+        WB_STAGE_ROLLING, "rolling_epsd", "1.0.0", wb::contact::kRollingEpsdDoc,
+        kRollingEpsdParams, WB_FIELD_ROLLING_VELOCITY, wb::contact::RollingEpsd::kSlots),
 };
 
 }  // namespace
