@@ -1,0 +1,243 @@
+// Scene files: reading JSON with file:line:column errors, --set overrides, and
+// load_scene (read + override + load plugins + resolve). Validation is in
+// scene_resolve.cpp, model parameters in scene_params.cpp.
+#include "scene_check.hpp"
+
+#include <wetbed/errors.hpp>
+#include <wetbed/scene.hpp>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+namespace wetbed {
+
+namespace detail {
+// Defined in scene_resolve.cpp: resolve_scene that starts from issues already found
+// (by the overrides), so the user sees every problem at once.
+Scene resolve_with(const json &scene, const PluginRegistry &registry,
+                   std::vector<Issue> issues);
+}  // namespace detail
+
+using detail::json;
+
+namespace {
+
+// nlohmann reports the 1-based index of the last byte it read; turn that into the
+// line and column an editor shows.
+std::pair<std::size_t, std::size_t> line_column(const std::string &text, std::size_t byte) {
+  const std::size_t pos = std::min(byte == 0 ? 0 : byte - 1, text.size());
+  std::size_t line = 1, line_start = 0;
+  for (std::size_t k = 0; k < pos; ++k)
+    if (text[k] == '\n') {
+      ++line;
+      line_start = k + 1;
+    }
+  return {line, pos - line_start + 1};
+}
+
+// "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error ..."
+// -> "syntax error ..."; our own line:column replaces nlohmann's position text.
+std::string parse_reason(const char *what) {
+  std::string_view w(what);
+  auto at = w.find("parse error");
+  if (at != std::string_view::npos) {
+    auto colon = w.find(": ", at);
+    if (colon != std::string_view::npos) return std::string(w.substr(colon + 2));
+  }
+  return std::string(w);
+}
+
+// One step of an override path: an object key, or an array index ("[0]" or ".0").
+struct Step {
+  std::string key;
+  bool bracket = false;  // written as [n]: must index an array
+  bool digits = false;   // all digits: an index when the node is an array
+};
+
+bool all_digits(std::string_view s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+// Splits "a.b[0].c" / "a.b.0.c" into steps; returns false on a malformed path.
+bool split_path(std::string_view path, std::vector<Step> &steps, std::string &why) {
+  std::size_t k = 0;
+  bool expect_key = true;
+  while (k < path.size()) {
+    if (path[k] == '[') {
+      const auto close = path.find(']', k);
+      if (close == std::string_view::npos) {
+        why = "unclosed '['";
+        return false;
+      }
+      const auto idx = path.substr(k + 1, close - k - 1);
+      if (!all_digits(idx)) {
+        why = "array index '" + std::string(idx) + "' is not a non-negative integer";
+        return false;
+      }
+      if (steps.empty()) {
+        why = "the path must start with a key";
+        return false;
+      }
+      steps.push_back({std::string(idx), true, true});
+      k = close + 1;
+      expect_key = false;
+      continue;
+    }
+    if (path[k] == '.') {
+      if (expect_key) {
+        why = "empty key";
+        return false;
+      }
+      ++k;
+      expect_key = true;
+      if (k == path.size()) {
+        why = "empty key at the end";
+        return false;
+      }
+      continue;
+    }
+    if (!expect_key) {
+      why = "expected '.' or '[' after ']'";
+      return false;
+    }
+    const auto end = path.find_first_of(".[", k);
+    const auto key = path.substr(k, end == std::string_view::npos ? std::string_view::npos : end - k);
+    steps.push_back({std::string(key), false, all_digits(key)});
+    k += key.size();
+    expect_key = false;
+  }
+  if (steps.empty()) {
+    why = "empty path";
+    return false;
+  }
+  return true;
+}
+
+// Applies one override to `root`; returns false with an Issue when the path cannot be
+// followed. `root` is a copy, so a failed override leaves no half-made keys behind.
+bool apply_one(json &root, const std::vector<Step> &steps, const json &value,
+               const std::string &value_text, std::vector<Issue> &issues) {
+  json *node = &root;
+  std::string at;  // normalised path of `node`
+  for (const Step &s : steps) {
+    if (node->is_array() && s.digits) {
+      const std::size_t idx = std::stoul(s.key);
+      const std::string next = detail::path_index(at, idx);
+      if (idx >= node->size()) {
+        issues.push_back({next, value_text,
+                          "--set: index " + s.key + " is past the end of " + at + " (" +
+                              std::to_string(node->size()) + " elements)"});
+        return false;
+      }
+      node = &(*node)[idx];
+      at = next;
+      continue;
+    }
+    const std::string next = s.bracket ? detail::path_index(at, std::stoul(s.key))
+                                       : detail::path_key(at, s.key);
+    if (s.bracket) {
+      issues.push_back({next, value_text,
+                        "--set: " + at + " is " +
+                            (node->is_null() ? std::string("missing")
+                                             : detail::type_name(*node)) +
+                            ", not an array"});
+      return false;
+    }
+    if (node->is_null()) *node = json::object();  // a missing key on the way: create it
+    if (!node->is_object()) {
+      issues.push_back({next, value_text,
+                        "--set: cannot go into " + at + ": it is " +
+                            detail::type_name(*node) + ", not an object"});
+      return false;
+    }
+    node = &(*node)[s.key];
+    at = next;
+  }
+  *node = value;
+  return true;
+}
+
+}  // namespace
+
+json read_json_file(const std::string &path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error &e) {
+    const auto [line, column] = line_column(text, e.byte);
+    throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+                     parse_reason(e.what()));
+  }
+}
+
+void apply_overrides(json &scene, const std::vector<std::string> &sets,
+                     std::vector<Issue> &issues) {
+  for (const std::string &set : sets) {
+    const auto eq = set.find('=');
+    if (eq == std::string::npos) {
+      issues.push_back({"", json(set).dump(),
+                        "--set: expected PATH=VALUE (e.g. time.end=0.5 or "
+                        "particles[0].count=100)"});
+      continue;
+    }
+    const std::string path = set.substr(0, eq), text = set.substr(eq + 1);
+    std::vector<Step> steps;
+    std::string why;
+    if (!split_path(path, steps, why)) {
+      issues.push_back({path, json(set).dump(), "--set: malformed path: " + why});
+      continue;
+    }
+    if (!scene.is_object()) {
+      issues.push_back({"", "", "--set: the scene is not a JSON object"});
+      return;
+    }
+    // JSON when it parses (numbers, true, [1,2], {"k":1}), else the text as a string.
+    json value;
+    try {
+      value = json::parse(text);
+    } catch (const json::parse_error &) {
+      value = text;
+    }
+    json trial = scene;
+    if (apply_one(trial, steps, value, value.dump(), issues)) scene = std::move(trial);
+  }
+}
+
+Scene resolve_scene(const json &scene, const PluginRegistry &registry) {
+  return detail::resolve_with(scene, registry, {});
+}
+
+Scene load_scene(const std::string &path, const std::vector<std::string> &sets,
+                 PluginRegistry &registry) {
+  namespace fs = std::filesystem;
+  json scene = read_json_file(path);
+  std::vector<Issue> issues;
+  apply_overrides(scene, sets, issues);
+
+  // Relative plugin folders are relative to the scene file; made absolute here so the
+  // resolved scene (written beside the outputs) still points at them. Wrong types are
+  // left for validation to report.
+  std::vector<std::string> dirs;
+  const fs::path folder = fs::absolute(fs::path(path)).parent_path();
+  if (scene.is_object() && scene.contains("plugins") && scene["plugins"].is_object()) {
+    json &plugins = scene["plugins"];
+    if (plugins.contains("search_paths") && plugins["search_paths"].is_array())
+      for (json &p : plugins["search_paths"]) {
+        if (!p.is_string() || p.get<std::string>().empty()) continue;
+        fs::path dir(p.get<std::string>());
+        if (dir.is_relative()) dir = (folder / dir).lexically_normal();
+        p = dir.string();
+        dirs.push_back(dir.string());
+      }
+  }
+  for (auto &d : PluginRegistry::default_search_paths()) dirs.push_back(d);
+  registry.load_directories(dirs);
+  return detail::resolve_with(scene, registry, std::move(issues));
+}
+
+}  // namespace wetbed
