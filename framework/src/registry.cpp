@@ -308,8 +308,10 @@ std::string check_params(const wb_model_desc &m) {
       const auto v = nlohmann::json::parse(p.default_json, nullptr, false);
       if (v.is_discarded())
         return pn + " default '" + std::string(p.default_json) + "' is not valid JSON";
-      if (auto r = check_value(p, v); !r.empty())
-        return pn + " default " + v.dump() + " is " + r;
+      // a null default means "not set": the model falls back to another value (documented)
+      if (!v.is_null())
+        if (auto r = check_value(p, v); !r.empty())
+          return pn + " default " + v.dump() + " is " + r;
     }
   }
   return "";
@@ -611,7 +613,9 @@ std::string PluginRegistry::unknown_model_message(std::string_view name,
   std::string msg;
   const LoadedModel *other = find(name);
   if (other && stage && other->desc->stage != *stage) {
-    msg = "'" + n + "' is a " + stage_name(other->desc->stage) + " model, not a " + what;
+    const std::string is = stage_name(other->desc->stage);
+    msg = "'" + n + "' is " + (is[0] == 'a' ? "an " : "a ") + is + " model, not " +
+          (what[0] == 'a' ? "an " : "a ") + what;
   } else {
     msg = "unknown " + what + " '" + n + "'";
     if (auto s = did_you_mean(n, candidates); !s.empty()) msg += "; did you mean '" + s + "'?";
