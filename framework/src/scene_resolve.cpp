@@ -78,13 +78,13 @@ double volume_less(const Region &r, double d) {
   return v;
 }
 
-// Lattice sites in a region: centres from lo + r to hi - r in steps of `spacing` on each
-// axis, i.e. floor((extent - d) / spacing) + 1 per axis (0 if the region is thinner
-// than one particle). The inserter places sites in this same pattern.
-std::array<double, 3> lattice_sites(const Region &r, double d, double spacing) {
+// Lattice sites in a region: centres from lo + r + jitter to hi - r - jitter in steps of
+// `spacing` on each axis, i.e. floor((extent - d - 2 jitter) / spacing) + 1 per axis (0
+// if the region is thinner than that). insertion.cpp walks the sites in this pattern.
+std::array<double, 3> lattice_sites(const Region &r, double d, double spacing, double jitter) {
   std::array<double, 3> n{};
   for (int k = 0; k < 3; ++k) {
-    const double room = r.hi[k] - r.lo[k] - d;
+    const double room = r.hi[k] - r.lo[k] - d - 2 * jitter;
     n[k] = room < 0 ? 0 : std::floor(room / spacing + 1e-9) + 1;
   }
   return n;
@@ -384,7 +384,7 @@ class Resolver {
       any_particles_ = true;
       return;
     }
-    const auto n = lattice_sites(*reg, d, s);
+    const auto n = lattice_sites(*reg, d, s, set.jitter);
     const double sites = n[0] * n[1] * n[2];
     if (*count > 0 || sites > 0) any_particles_ = true;
     if (static_cast<double>(*count) > sites)

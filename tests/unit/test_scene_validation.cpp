@@ -346,6 +346,12 @@ TEST(SceneValidation, LatticeCapacity) {
   s["particles"][0]["count"] = sites + 1;
   const Issue i = issue_at(issues_of(s), "particles[0].count");
   EXPECT_TRUE(contains(i.message, "exceeds the 80 lattice sites (5 x 4 x 4)")) << i.str();
+  // jitter keeps centres a further jitter from the faces: floor((L - d - 2j) / s) + 1;
+  // x: floor(0.0096 / 0.0025) + 1 = 4, y, z: floor(0.0076 / 0.0025) + 1 = 4
+  s["particles"][0]["jitter"] = 0.0002;
+  s["particles"][0]["count"] = 4 * 4 * 4 + 1;
+  const Issue k = issue_at(issues_of(s), "particles[0].count");
+  EXPECT_TRUE(contains(k.message, "exceeds the 64 lattice sites (4 x 4 x 4)")) << k.str();
 }
 
 TEST(SceneValidation, LatticeSpacingAndJitter) {
