@@ -437,18 +437,40 @@ std::vector<std::string> PluginRegistry::default_search_paths() {
   // User folders are listed even when missing, so a typo shows up as "folder not found".
   if (const char *env = std::getenv("WETBED_PLUGIN_PATH"))
     for (const auto &d : split(env, ':')) add(d, false);
-#ifdef WETBED_BUILD_PLUGIN_DIR
-  add(WETBED_BUILD_PLUGIN_DIR, true);
-#endif
-#ifdef WETBED_INSTALL_PLUGIN_DIR
-  add(WETBED_INSTALL_PLUGIN_DIR, true);
-#endif
-  // A relocated install: <prefix>/bin/wetbed next to <prefix>/lib/wetbed/plugins.
+
+  // Where this libwetbed lives decides between the build tree and an install: an
+  // installed copy must not pick up the plugins of a build tree that still exists (two
+  // definitions of every model), and a build must not pick up an older install.
+  fs::path libdir;
   try {
-    const fs::path exe = boost::dll::program_location();
-    add((exe.parent_path() / ".." / "lib" / "wetbed" / "plugins").lexically_normal().string(), true);
+    libdir = boost::dll::this_line_location().parent_path();
   } catch (const std::exception &) {
-    // no /proc/self/exe: nothing to add
+    // location unknown: fall back to the compile-time folders below
+  }
+  bool in_build_tree = true;
+#ifdef WETBED_BUILD_PLUGIN_DIR
+  {
+    // the build puts libwetbed in <build>/lib and plugins in <build>/plugins
+    boost::system::error_code ec1, ec2;
+    const fs::path build_lib = fs::canonical(fs::path(WETBED_BUILD_PLUGIN_DIR).parent_path() / "lib", ec1);
+    const fs::path here = fs::canonical(libdir, ec2);
+    in_build_tree = libdir.empty() || ec2 || (!ec1 && build_lib == here);
+  }
+  if (in_build_tree) add(WETBED_BUILD_PLUGIN_DIR, true);
+#endif
+  if (!in_build_tree || libdir.empty()) {
+#ifdef WETBED_INSTALL_PLUGIN_DIR
+    add(WETBED_INSTALL_PLUGIN_DIR, true);
+#endif
+    // A relocated install: <libdir>/libwetbed.so next to <libdir>/wetbed/plugins, and
+    // <prefix>/bin/wetbed next to <prefix>/lib/wetbed/plugins.
+    if (!libdir.empty()) add((libdir / "wetbed" / "plugins").string(), true);
+    try {
+      const fs::path exe = boost::dll::program_location();
+      add((exe.parent_path() / ".." / "lib" / "wetbed" / "plugins").lexically_normal().string(), true);
+    } catch (const std::exception &) {
+      // no /proc/self/exe: nothing to add
+    }
   }
   return out;
 }
