@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 
 namespace wetbed {
 
@@ -148,9 +149,10 @@ bool apply_one(json &root, const std::vector<Step> &steps, const json &value,
     }
     if (node->is_null()) *node = json::object();  // a missing key on the way: create it
     if (!node->is_object()) {
-      issues.push_back({next, value_text,
-                        "--set: cannot go into " + at + ": it is " +
-                            detail::type_name(*node) + ", not an object"});
+      std::string msg = "--set: cannot go into " + at + ": it is " + detail::type_name(*node) +
+                        ", not an object";
+      if (node->is_array()) msg += "; address an element by index, e.g. " + detail::path_index(at, 0);
+      issues.push_back({next, value_text, msg});
       return false;
     }
     node = &(*node)[s.key];
@@ -166,8 +168,30 @@ json read_json_file(const std::string &path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // JSON lets an object repeat a key and nlohmann keeps the last value silently; a
+  // repeated "dt" is almost always an editing slip, so it is an error here.
+  std::vector<std::set<std::string>> open_objects;
+  std::vector<std::string> repeated;
+  auto watch = [&](int, json::parse_event_t event, json &parsed) {
+    if (event == json::parse_event_t::object_start) {
+      open_objects.emplace_back();
+    } else if (event == json::parse_event_t::object_end) {
+      if (!open_objects.empty()) open_objects.pop_back();
+    } else if (event == json::parse_event_t::key && !open_objects.empty()) {
+      if (!open_objects.back().insert(parsed.get<std::string>()).second)
+        repeated.push_back(parsed.get<std::string>());
+    }
+    return true;
+  };
   try {
-    return json::parse(text);
+    json j = json::parse(text, watch);
+    if (!repeated.empty()) {
+      std::vector<Issue> issues;
+      for (const auto &k : repeated)
+        issues.push_back({"", "", path + ": key '" + k + "' appears twice in one object; JSON would keep only the last value"});
+      throw InputError(std::move(issues));
+    }
+    return j;
   } catch (const json::parse_error &e) {
     const auto [line, column] = line_column(text, e.byte);
     throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +

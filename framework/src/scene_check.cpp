@@ -106,7 +106,7 @@ Obj Checker::object(const json *v, const std::string &path, const std::vector<Ke
     if (!context.empty()) msg += std::string(" ") + std::string(context);
     const std::string hint = suggestion(it.key(), allowed);
     msg += hint + (hint.empty() ? "; allowed keys: " : " Allowed keys: ") + join(allowed);
-    error(path_key(path, it.key()), nullptr, msg);
+    error(path_key(path, it.key()), &it.value(), msg);
   }
   for (const Key &k : keys)
     if (k.required && !v->contains(k.name))

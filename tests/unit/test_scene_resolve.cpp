@@ -357,6 +357,13 @@ TEST(SceneOverrides, BadPathsAreIssues) {
   EXPECT_TRUE(issues[4].message.find("malformed path") != std::string::npos) << issues[4].str();
   EXPECT_TRUE(issues[5].message.find("malformed path") != std::string::npos) << issues[5].str();
   EXPECT_EQ(issues[6].path, "new.deep.key[0]");
+  EXPECT_TRUE(issues[6].message.find("new.deep.key is missing, not an array") != std::string::npos)
+      << issues[6].str();
+  // a key into an array: the message shows how to index it
+  std::vector<Issue> more;
+  apply_overrides(j, {"particles.count=1"}, more);
+  ASSERT_EQ(more.size(), 1u);
+  EXPECT_TRUE(more[0].message.find("e.g. particles[0]") != std::string::npos) << more[0].str();
   // a failed override leaves nothing behind (no half-created "new" object)
   EXPECT_EQ(j, original);
 }
@@ -394,6 +401,14 @@ TEST(SceneFiles, MalformedJsonGivesLineAndColumn) {
     FAIL() << "expected InputError";
   } catch (const InputError &e) {
     EXPECT_EQ(std::string(e.what()).rfind(f.string() + ":3:1: ", 0), 0u) << e.what();
+  }
+  write(f, "{\"time\": {\"dt\": 1e-5, \"end\": 1, \"dt\": 1e-4}, \"a\": [{\"x\": 1}, {\"x\": 2}]}");
+  try {
+    read_json_file(f.string());
+    FAIL() << "expected InputError: 'dt' given twice";
+  } catch (const InputError &e) {
+    ASSERT_EQ(e.issues().size(), 1u) << e.what();  // "x" in two different objects is fine
+    EXPECT_NE(std::string(e.what()).find("key 'dt' appears twice"), std::string::npos) << e.what();
   }
   try {
     read_json_file((dir / "missing.json").string());
