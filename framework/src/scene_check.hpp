@@ -70,7 +70,6 @@ class Checker {
   explicit Checker(std::vector<Issue> &issues) : issues_(issues) {}
 
   void error(const std::string &path, const json *value, const std::string &message);
-  std::size_t count() const { return issues_.size(); }
 
   // Checks that `v` is an object whose keys are all in `keys` (unknown key: issue with
   // did-you-mean) and that every required key is present. `context` refines the

@@ -547,14 +547,10 @@ class Resolver {
   }
 
   // ---- effects -----------------------------------------------------------------------
-  std::vector<std::string> names_of(wb_stage stage) const {
+  // "available: a, b" for the models of one stage, for messages that need a model name.
+  std::string available(wb_stage stage) const {
     std::vector<std::string> names;
     for (const LoadedModel *m : reg_.models(stage)) names.emplace_back(m->desc->name);
-    return names;
-  }
-
-  std::string available(wb_stage stage) const {
-    const auto names = names_of(stage);
     return names.empty() ? std::string("no ") + stage_name(stage) + " models are loaded"
                          : std::string("available: ") + detail::join(names);
   }
@@ -594,10 +590,7 @@ class Resolver {
 
   void effects(const Obj &o) {
     Obj e = c_.object(o, "effects", kEffectsKeys);
-    if (!e) {
-      // a missing or malformed effects object is reported; a contact law is still needed
-      return;
-    }
+    if (!e) return;  // missing or not an object: already reported
     Obj ct = c_.object(e, "contact", kContactKeys);
     const std::vector<std::string> pair_host = {"model"};
     if (ct) {
