@@ -118,10 +118,19 @@ void insert_particles(const Scene &scene, const std::vector<PlaneWall> &walls,
         const std::size_t want = set.count;
         const Region &g = set.region;
         const double j = set.jitter;
-        for (double z = g.lo[2] + r + j; z <= g.hi[2] - r - j && (want == 0 || placed < want); z += sp)
-          for (double y = g.lo[1] + r + j; y <= g.hi[1] - r - j && (want == 0 || placed < want); y += sp)
-            for (double x = g.lo[0] + r + j; x <= g.hi[0] - r - j && (want == 0 || placed < want); x += sp) {
-              double px = x, py = y, pz = z;
+        // integer site indices (an accumulated x += sp could lose the last site); the
+        // count per axis is floor((extent - d - 2 jitter) / spacing) + 1, as validated
+        auto sites = [&](int d) {
+          const double room = g.hi[static_cast<std::size_t>(d)] - g.lo[static_cast<std::size_t>(d)] - 2 * r - 2 * j;
+          return room < 0 ? 0L : static_cast<long>(std::floor(room / sp + 1e-9)) + 1;
+        };
+        const long nx = sites(0), ny = sites(1), nz = sites(2);
+        for (long iz = 0; iz < nz && (want == 0 || placed < want); ++iz)
+          for (long iy = 0; iy < ny && (want == 0 || placed < want); ++iy)
+            for (long ix = 0; ix < nx && (want == 0 || placed < want); ++ix) {
+              double px = g.lo[0] + r + j + static_cast<double>(ix) * sp;
+              double py = g.lo[1] + r + j + static_cast<double>(iy) * sp;
+              double pz = g.lo[2] + r + j + static_cast<double>(iz) * sp;
               if (j > 0) {
                 px += j * (2 * unit(rng) - 1);
                 py += j * (2 * unit(rng) - 1);

@@ -98,7 +98,8 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
   const bool have_old = !old_pp.row.empty();
 
   const double skin = s_.skin, range = s_.range;
-  const int nt = omp_get_max_threads();
+  // small systems: one thread (waking a team costs more than the build)
+  const int nt = n >= 8192 ? omp_get_max_threads() : 1;
   std::vector<std::vector<std::uint32_t>> tcol(nt), twall(nt);
   std::vector<std::uint32_t> count(n), wcount(n);
   const auto ranges_n = [&](int t) {

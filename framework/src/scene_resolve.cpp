@@ -57,7 +57,8 @@ const std::vector<std::string> kPlanes = {"x_min", "x_max", "y_min", "y_max", "z
 
 // Random close packing of equal spheres is ~0.64; a sequential random inserter jams well
 // below that, so a set asking for more than this solid fraction is refused up front.
-constexpr double kMaxRandomFraction = 0.58;
+// random sequential addition (the inserter) jams near a solids fraction of 0.384
+constexpr double kMaxRandomFraction = 0.38;
 // Default lattice spacing: touching spheres would start in contact.
 constexpr double kLatticeGap = 1.0001;
 

@@ -10,6 +10,7 @@
 #include <exception>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -17,6 +18,9 @@ namespace wetbed {
 
 namespace {
 constexpr std::size_t kBatch = 1024;  // pairs per plugin call
+// below these sizes a loop runs on one thread: waking a team costs more than it saves
+constexpr std::size_t kParallelMinPairs = 4096;
+constexpr std::size_t kParallelMinParticles = 8192;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double seconds_since(Timers::clock::time_point t0) {
@@ -194,260 +198,334 @@ void Simulation::check_time_step() {
 
 // ---- pair pass -----------------------------------------------------------------------
 namespace {
-struct PairGeometryIn {
-  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *rad, *mass;
-};
+// Copies a few doubles (history slots): a plain loop beats a memmove call here.
+// (GCC would turn the plain loop into a memcpy call.)
+inline void copy_slots(const double *__restrict from, double *__restrict to, std::size_t k) {
+  switch (k) {
+    case 0: return;
+    case 3: to[0] = from[0]; to[1] = from[1]; to[2] = from[2]; return;
+    case 6: for (int s = 0; s < 6; ++s) to[s] = from[s]; return;
+    default: std::memcpy(to, from, k * sizeof(double));
+  }
+}
+// A pair out of range loses its history; reading first avoids dirtying cache lines of
+// the many pairs whose history is already clear.
+inline void clear_history(double *h, std::size_t k) {
+  for (std::size_t s = 0; s < k; ++s)
+    if (h[s] != 0.0) {
+      for (std::size_t r = 0; r < k; ++r) h[r] = 0.0;
+      return;
+    }
+}
 }  // namespace
 
 void Simulation::pair_pass(bool walls, bool diagnose) {
+  if (walls)
+    need_roll_ ? pair_pass_t<true, true>(diagnose) : pair_pass_t<true, false>(diagnose);
+  else
+    need_roll_ ? pair_pass_t<false, true>(diagnose) : pair_pass_t<false, false>(diagnose);
+}
+
+// The pair loop, compiled once per (walls, rolling) combination so that neither choice
+// is a per-pair branch.
+template <bool walls, bool roll>
+void Simulation::pair_pass_t(bool diagnose) {
   PairRows &rows = walls ? nl_.wall_pairs() : nl_.particle_pairs();
   const std::size_t n = p_.size();
   const std::size_t stride = hist_stride_;
   const double range = nl_.settings().range;
   const bool want_energy = want_pairs_in_view_;
   const bool want_view = want_pairs_in_view_;
-  const bool roll = need_roll_;
   ParticleStore &P = p_;
-  const std::vector<PlaneWall> &W = walls_;
+  const PlaneWall *__restrict W = walls_.data();
 
-#pragma omp parallel num_threads(nthreads_)
-  {
-    const int t = omp_get_thread_num();
+  // Range t of the static partition writes its forces into buffer t (range 0 straight
+  // into the particles): the result depends on the number of ranges, not on how many
+  // threads happened to run them, so it is deterministic for a given --threads.
+  auto process = [&](int t) {
     ThreadScratch &S = *scratch_[static_cast<std::size_t>(t)];
     S.error = nullptr;
     try {
-    const auto t0 = Timers::clock::now();
-    double stage_time = 0;
-    const std::size_t rb = ranges_[static_cast<std::size_t>(t)];
-    const std::size_t re = ranges_[static_cast<std::size_t>(t) + 1];
-    double *__restrict fx = t == 0 ? P.fx.data() : S.fx.data();
-    double *__restrict fy = t == 0 ? P.fy.data() : S.fy.data();
-    double *__restrict fz = t == 0 ? P.fz.data() : S.fz.data();
-    double *__restrict tx = t == 0 ? P.tx.data() : S.tx.data();
-    double *__restrict ty = t == 0 ? P.ty.data() : S.ty.data();
-    double *__restrict tz = t == 0 ? P.tz.data() : S.tz.data();
-    const double *__restrict x = P.x.data(), *__restrict y = P.y.data(), *__restrict z = P.z.data();
-    const double *__restrict vx = P.vx.data(), *__restrict vy = P.vy.data(), *__restrict vz = P.vz.data();
-    const double *__restrict wx = P.wx.data(), *__restrict wy = P.wy.data(), *__restrict wz = P.wz.data();
-    const double *__restrict rad = P.radius.data(), *__restrict mass = P.mass.data();
-    const std::uint32_t *__restrict rowp = rows.row.data();
-    const std::uint32_t *__restrict col = rows.col.data();
-    double *__restrict lhist = rows.hist.data();
-    std::size_t lo = t == 0 ? 0 : n, hi = 0;
+      const auto t0 = Timers::clock::now();
+      double stage_time = 0;
+      const std::size_t rb = ranges_[static_cast<std::size_t>(t)];
+      const std::size_t re = ranges_[static_cast<std::size_t>(t) + 1];
+      double *__restrict fx = t == 0 ? P.fx.data() : S.fx.data();
+      double *__restrict fy = t == 0 ? P.fy.data() : S.fy.data();
+      double *__restrict fz = t == 0 ? P.fz.data() : S.fz.data();
+      double *__restrict tx = t == 0 ? P.tx.data() : S.tx.data();
+      double *__restrict ty = t == 0 ? P.ty.data() : S.ty.data();
+      double *__restrict tz = t == 0 ? P.tz.data() : S.tz.data();
+      const double *__restrict x = P.x.data(), *__restrict y = P.y.data(), *__restrict z = P.z.data();
+      const double *__restrict vx = P.vx.data(), *__restrict vy = P.vy.data(), *__restrict vz = P.vz.data();
+      const double *__restrict wx = P.wx.data(), *__restrict wy = P.wy.data(), *__restrict wz = P.wz.data();
+      const double *__restrict rad = P.radius.data(), *__restrict mass = P.mass.data();
+      const std::uint32_t *__restrict rowp = rows.row.data();
+      const std::uint32_t *__restrict col = rows.col.data();
+      double *__restrict lhist = rows.hist.data();
+      // batch columns
+      std::uint32_t *__restrict bi = S.i.data(), *__restrict bj = S.j.data(), *__restrict bslot = S.slot.data();
+      double *__restrict bgap = S.gap.data(), *__restrict bnx = S.nx.data(), *__restrict bny = S.ny.data(),
+                         *__restrict bnz = S.nz.data(), *__restrict bvn = S.vn.data(),
+                         *__restrict bvtx = S.vtx.data(), *__restrict bvty = S.vty.data(),
+                         *__restrict bvtz = S.vtz.data(), *__restrict bwrx = S.wrx.data(),
+                         *__restrict bwry = S.wry.data(), *__restrict bwrz = S.wrz.data(),
+                         *__restrict bri = S.rad_i.data(), *__restrict brj = S.rad_j.data(),
+                         *__restrict breff = S.r_eff.data(), *__restrict bmeff = S.m_eff.data(),
+                         *__restrict bhist = S.hist.data(), *__restrict bfn = S.fn.data(),
+                         *__restrict bftx = S.ftx.data(), *__restrict bfty = S.fty.data(),
+                         *__restrict bftz = S.ftz.data(), *__restrict btqx = S.tqx.data(),
+                         *__restrict btqy = S.tqy.data(), *__restrict btqz = S.tqz.data(),
+                         *__restrict bel = S.e_el.data();
+      std::size_t lo = n, hi = 0;
 
-    wb_pair_batch b{};
-    b.is_wall = walls ? 1 : 0;
-    b.dt = dt_;
-    b.i = S.i.data();
-    b.j = S.j.data();
-    b.gap = S.gap.data();
-    b.nx = S.nx.data();
-    b.ny = S.ny.data();
-    b.nz = S.nz.data();
-    b.vn = S.vn.data();
-    b.vtx = S.vtx.data();
-    b.vty = S.vty.data();
-    b.vtz = S.vtz.data();
-    if (roll) {
-      b.wrx = S.wrx.data();
-      b.wry = S.wry.data();
-      b.wrz = S.wrz.data();
-    }
-    b.rad_i = S.rad_i.data();
-    b.rad_j = S.rad_j.data();
-    b.r_eff = S.r_eff.data();
-    b.m_eff = S.m_eff.data();
-    b.wall_friction = walls ? wall_friction_.data() : nullptr;
-    b.hist_stride = stride;
-    b.fn = S.fn.data();
-    b.ftx = S.ftx.data();
-    b.fty = S.fty.data();
-    b.ftz = S.ftz.data();
-    b.tqx = S.tqx.data();
-    b.tqy = S.tqy.data();
-    b.tqz = S.tqz.data();
-    b.e_elastic = want_energy ? S.e_el.data() : nullptr;
+      wb_pair_batch b{};
+      b.is_wall = walls ? 1 : 0;
+      b.dt = dt_;
+      b.i = bi;
+      b.j = bj;
+      b.gap = bgap;
+      b.nx = bnx;
+      b.ny = bny;
+      b.nz = bnz;
+      b.vn = bvn;
+      b.vtx = bvtx;
+      b.vty = bvty;
+      b.vtz = bvtz;
+      if constexpr (roll) {
+        b.wrx = bwrx;
+        b.wry = bwry;
+        b.wrz = bwrz;
+      }
+      b.rad_i = bri;
+      b.rad_j = brj;
+      b.r_eff = breff;
+      b.m_eff = bmeff;
+      b.wall_friction = walls ? wall_friction_.data() : nullptr;
+      b.hist_stride = stride;
+      b.fn = bfn;
+      b.ftx = bftx;
+      b.fty = bfty;
+      b.ftz = bftz;
+      // without a rolling stage nobody writes the torque columns: they stay zero
+      b.tqx = btqx;
+      b.tqy = btqy;
+      b.tqz = btqz;
+      b.e_elastic = want_energy ? bel : nullptr;
 
-    auto flush = [&](std::size_t k) {
-      if (k == 0) return;
-      b.n = k;
-      std::fill_n(S.fn.data(), k, 0.0);
-      std::fill_n(S.ftx.data(), k, 0.0);
-      std::fill_n(S.fty.data(), k, 0.0);
-      std::fill_n(S.ftz.data(), k, 0.0);
-      std::fill_n(S.tqx.data(), k, 0.0);
-      std::fill_n(S.tqy.data(), k, 0.0);
-      std::fill_n(S.tqz.data(), k, 0.0);
-      if (want_energy) std::fill_n(S.e_el.data(), k, 0.0);
-      for (std::size_t s = 0; s < stages_.size(); ++s) {
-        const PairStage &st = stages_[s];
-        b.hist = S.hist.data() + st.hist_offset;
-        wb_error err{};
-        const auto s0 = Timers::clock::now();
-        const int rc = st.instance->desc().compute_pairs(st.instance->self(), &b, &err);
-        const double dts = seconds_since(s0);
-        stage_time += dts;
-        S.stage_seconds[s] += dts;
-        S.stage_items[s] += k;
-        S.stage_calls[s] += 1;
-        if (rc != 0) {
-          throw PluginError(st.name + " model " + st.instance->label() + " reported an error at step " +
-                            std::to_string(step_) + ": " + err.message);
+      auto flush = [&](std::size_t k) {
+        if (k == 0) return;
+        b.n = k;
+        for (std::size_t q = 0; q < k; ++q) {
+          bfn[q] = 0;
+          bftx[q] = 0;
+          bfty[q] = 0;
+          bftz[q] = 0;
+          if constexpr (roll) {
+            btqx[q] = 0;
+            btqy[q] = 0;
+            btqz[q] = 0;
+          }
         }
-        if (diagnose) {
+        if (want_energy) std::fill_n(bel, k, 0.0);
+        for (std::size_t s = 0; s < stages_.size(); ++s) {
+          const PairStage &st = stages_[s];
+          b.hist = bhist + st.hist_offset;
+          wb_error err{};
+          const auto s0 = Timers::clock::now();
+          const int rc = st.instance->desc().compute_pairs(st.instance->self(), &b, &err);
+          const double dts = seconds_since(s0);
+          stage_time += dts;
+          S.stage_seconds[s] += dts;
+          S.stage_items[s] += k;
+          S.stage_calls[s] += 1;
+          if (rc != 0) {
+            throw PluginError(st.name + " model " + st.instance->label() + " reported an error at step " +
+                              std::to_string(step_) + ": " + err.message);
+          }
+          if (diagnose) check_batch_finite(S, k, st, walls);
+        }
+        // history back into the list
+        if (stride)
+          for (std::size_t q = 0; q < k; ++q)
+            copy_slots(bhist + q * stride, lhist + static_cast<std::size_t>(bslot[q]) * stride, stride);
+        // forces and torques into the particles: F_i = -fn n + ft, T_i = R_i n x ft + tq
+        for (std::size_t q = 0; q < k; ++q) {
+          const std::uint32_t a = bi[q];
+          const double fnq = bfn[q], nxq = bnx[q], nyq = bny[q], nzq = bnz[q];
+          const double ftxq = bftx[q], ftyq = bfty[q], ftzq = bftz[q];
+          const double Fx = -fnq * nxq + ftxq, Fy = -fnq * nyq + ftyq, Fz = -fnq * nzq + ftzq;
+          const double cx = nyq * ftzq - nzq * ftyq;
+          const double cy = nzq * ftxq - nxq * ftzq;
+          const double cz = nxq * ftyq - nyq * ftxq;
+          const double ra = bri[q];
+          fx[a] += Fx;
+          fy[a] += Fy;
+          fz[a] += Fz;
+          double tix = ra * cx, tiy = ra * cy, tiz = ra * cz;
+          if constexpr (roll) {
+            tix += btqx[q];
+            tiy += btqy[q];
+            tiz += btqz[q];
+          }
+          tx[a] += tix;
+          ty[a] += tiy;
+          tz[a] += tiz;
+          lo = std::min<std::size_t>(lo, a);
+          hi = std::max<std::size_t>(hi, a + 1);
+          if constexpr (!walls) {
+            const std::uint32_t c = bj[q];
+            const double rc = brj[q];
+            double tjx = rc * cx, tjy = rc * cy, tjz = rc * cz;
+            if constexpr (roll) {
+              tjx -= btqx[q];
+              tjy -= btqy[q];
+              tjz -= btqz[q];
+            }
+            fx[c] -= Fx;
+            fy[c] -= Fy;
+            fz[c] -= Fz;
+            tx[c] += tjx;
+            ty[c] += tjy;
+            tz[c] += tjz;
+            lo = std::min<std::size_t>(lo, c);
+            hi = std::max<std::size_t>(hi, c + 1);
+          }
+        }
+        if (want_energy)
+          for (std::size_t q = 0; q < k; ++q) S.elastic += bel[q];
+        if (want_view) {
           for (std::size_t q = 0; q < k; ++q) {
-            const double v = S.fn[q] + S.ftx[q] + S.fty[q] + S.ftz[q] + S.tqx[q] + S.tqy[q] + S.tqz[q];
-            if (!std::isfinite(v)) {
-              std::ostringstream m;
-              m << "non-finite force at step " << step_ << " (t = " << time_ << " s) in stage "
-                << st.name << " (" << st.instance->label() << ") on the pair particle id "
-                << P.id[S.i[q]] << " - "
-                << (walls ? "wall '" + wall_names_[S.j[q]] + "'" : "particle id " + std::to_string(P.id[S.j[q]]))
-                << ": gap = " << S.gap[q] << " m, vn = " << S.vn[q] << " m/s, fn = " << S.fn[q]
-                << " N, ft = (" << S.ftx[q] << ", " << S.fty[q] << ", " << S.ftz[q] << ") N";
-              throw NonFiniteError(m.str());
+            S.vi.push_back(bi[q]);
+            S.vj.push_back(bj[q]);
+            S.vw.push_back(walls ? 1 : 0);
+            S.vgap.push_back(bgap[q]);
+            S.vfn.push_back(bfn[q]);
+          }
+        }
+        S.kernel_items += k;
+      };
+
+      std::size_t k = 0;
+      for (std::size_t a = rb; a < re; ++a) {
+        const double xa = x[a], ya = y[a], za = z[a], ra = rad[a], ma = mass[a];
+        const double vxa = vx[a], vya = vy[a], vza = vz[a];
+        const double wxa = wx[a], wya = wy[a], wza = wz[a];
+        const std::uint32_t qe = rowp[a + 1];
+        for (std::uint32_t q = rowp[a]; q < qe; ++q) {
+          const std::uint32_t c = col[q];
+          double nxq, nyq, nzq, gap, rc, meff, reff, vrx, vry, vrz;
+          if constexpr (!walls) {
+            const double dx = x[c] - xa, dy = y[c] - ya, dz = z[c] - za;
+            rc = rad[c];
+            const double cut = ra + rc + range;
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            if (d2 >= cut * cut) {
+              clear_history(lhist + static_cast<std::size_t>(q) * stride, stride);
+              continue;
+            }
+            const double dist = std::sqrt(d2);
+            const double inv = 1.0 / dist;
+            nxq = dx * inv;
+            nyq = dy * inv;
+            nzq = dz * inv;
+            gap = dist - ra - rc;
+            // contact-point relative velocity: v_i - v_j + (R_i w_i + R_j w_j) x n
+            const double sx = ra * wxa + rc * wx[c], sy = ra * wya + rc * wy[c], sz = ra * wza + rc * wz[c];
+            vrx = vxa - vx[c] + (sy * nzq - sz * nyq);
+            vry = vya - vy[c] + (sz * nxq - sx * nzq);
+            vrz = vza - vz[c] + (sx * nyq - sy * nxq);
+            const double mc = mass[c];
+            meff = ma * mc / (ma + mc);
+            reff = ra * rc / (ra + rc);
+          } else {
+            const PlaneWall &w = W[c];
+            const double dist = (xa - w.px) * w.nx + (ya - w.py) * w.ny + (za - w.pz) * w.nz;
+            gap = dist - ra;
+            if (gap >= range) {
+              clear_history(lhist + static_cast<std::size_t>(q) * stride, stride);
+              continue;
+            }
+            // normal from the particle towards the wall
+            nxq = -w.nx;
+            nyq = -w.ny;
+            nzq = -w.nz;
+            rc = 0;
+            const double sx = ra * wxa, sy = ra * wya, sz = ra * wza;
+            vrx = vxa + (sy * nzq - sz * nyq);
+            vry = vya + (sz * nxq - sx * nzq);
+            vrz = vza + (sx * nyq - sy * nxq);
+            meff = ma;
+            reff = ra;
+          }
+          const double vnq = vrx * nxq + vry * nyq + vrz * nzq;
+          bi[k] = static_cast<std::uint32_t>(a);
+          bj[k] = c;
+          bslot[k] = q;
+          bgap[k] = gap;
+          bnx[k] = nxq;
+          bny[k] = nyq;
+          bnz[k] = nzq;
+          bvn[k] = vnq;
+          bvtx[k] = vrx - vnq * nxq;
+          bvty[k] = vry - vnq * nyq;
+          bvtz[k] = vrz - vnq * nzq;
+          if constexpr (roll) {
+            if constexpr (walls) {
+              bwrx[k] = wxa;
+              bwry[k] = wya;
+              bwrz[k] = wza;
+            } else {
+              bwrx[k] = wxa - wx[c];
+              bwry[k] = wya - wy[c];
+              bwrz[k] = wza - wz[c];
             }
           }
-        }
-      }
-      // history back into the list; forces and torques into the particles
-      for (std::size_t q = 0; q < k; ++q) {
-        if (stride)
-          std::copy_n(&S.hist[q * stride], stride, &lhist[static_cast<std::size_t>(S.slot[q]) * stride]);
-        const std::uint32_t a = S.i[q];
-        const double fnq = S.fn[q];
-        const double Fx = -fnq * S.nx[q] + S.ftx[q];
-        const double Fy = -fnq * S.ny[q] + S.fty[q];
-        const double Fz = -fnq * S.nz[q] + S.ftz[q];
-        // n x ft: the lever of the tangential force
-        const double cx = S.ny[q] * S.ftz[q] - S.nz[q] * S.fty[q];
-        const double cy = S.nz[q] * S.ftx[q] - S.nx[q] * S.ftz[q];
-        const double cz = S.nx[q] * S.fty[q] - S.ny[q] * S.ftx[q];
-        const double ra = S.rad_i[q];
-        fx[a] += Fx;
-        fy[a] += Fy;
-        fz[a] += Fz;
-        tx[a] += ra * cx + S.tqx[q];
-        ty[a] += ra * cy + S.tqy[q];
-        tz[a] += ra * cz + S.tqz[q];
-        if (!walls) {
-          const std::uint32_t c = S.j[q];
-          const double rc = S.rad_j[q];
-          fx[c] -= Fx;
-          fy[c] -= Fy;
-          fz[c] -= Fz;
-          tx[c] += rc * cx - S.tqx[q];
-          ty[c] += rc * cy - S.tqy[q];
-          tz[c] += rc * cz - S.tqz[q];
-          lo = std::min<std::size_t>(lo, c);
-          hi = std::max<std::size_t>(hi, c + 1);
-        }
-        lo = std::min<std::size_t>(lo, a);
-        hi = std::max<std::size_t>(hi, a + 1);
-      }
-      if (want_energy)
-        for (std::size_t q = 0; q < k; ++q) S.elastic += S.e_el[q];
-      if (want_view) {
-        for (std::size_t q = 0; q < k; ++q) {
-          S.vi.push_back(S.i[q]);
-          S.vj.push_back(S.j[q]);
-          S.vw.push_back(walls ? 1 : 0);
-          S.vgap.push_back(S.gap[q]);
-          S.vfn.push_back(S.fn[q]);
-        }
-      }
-      S.kernel_items += k;
-    };
-
-    std::size_t k = 0;
-    for (std::size_t a = rb; a < re; ++a) {
-      const double xa = x[a], ya = y[a], za = z[a], ra = rad[a];
-      const double vxa = vx[a], vya = vy[a], vza = vz[a];
-      const double wxa = wx[a], wya = wy[a], wza = wz[a];
-      for (std::uint32_t q = rowp[a]; q < rowp[a + 1]; ++q) {
-        const std::uint32_t c = col[q];
-        double nxq, nyq, nzq, gap, rc, meff, reff;
-        double vrx, vry, vrz;
-        if (!walls) {
-          const double dx = x[c] - xa, dy = y[c] - ya, dz = z[c] - za;
-          rc = rad[c];
-          const double cut = ra + rc + range;
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          if (d2 >= cut * cut) {
-            if (stride) std::fill_n(&lhist[static_cast<std::size_t>(q) * stride], stride, 0.0);
-            continue;
+          bri[k] = ra;
+          brj[k] = rc;
+          breff[k] = reff;
+          bmeff[k] = meff;
+          copy_slots(lhist + static_cast<std::size_t>(q) * stride, bhist + k * stride, stride);
+          if (++k == kBatch) {
+            flush(k);
+            k = 0;
           }
-          const double dist = std::sqrt(d2);
-          const double inv = 1.0 / dist;
-          nxq = dx * inv;
-          nyq = dy * inv;
-          nzq = dz * inv;
-          gap = dist - ra - rc;
-          // contact-point relative velocity: v_i - v_j + (R_i w_i + R_j w_j) x n
-          const double sx = ra * wxa + rc * wx[c], sy = ra * wya + rc * wy[c], sz = ra * wza + rc * wz[c];
-          vrx = vxa - vx[c] + (sy * nzq - sz * nyq);
-          vry = vya - vy[c] + (sz * nxq - sx * nzq);
-          vrz = vza - vz[c] + (sx * nyq - sy * nxq);
-          meff = mass[a] * mass[c] / (mass[a] + mass[c]);
-          reff = ra * rc / (ra + rc);
-        } else {
-          const PlaneWall &w = W[c];
-          const double dist = (xa - w.px) * w.nx + (ya - w.py) * w.ny + (za - w.pz) * w.nz;
-          gap = dist - ra;
-          if (gap >= range) {
-            if (stride) std::fill_n(&lhist[static_cast<std::size_t>(q) * stride], stride, 0.0);
-            continue;
-          }
-          // normal from the particle towards the wall
-          nxq = -w.nx;
-          nyq = -w.ny;
-          nzq = -w.nz;
-          rc = 0;
-          const double sx = ra * wxa, sy = ra * wya, sz = ra * wza;
-          vrx = vxa + (sy * nzq - sz * nyq);
-          vry = vya + (sz * nxq - sx * nzq);
-          vrz = vza + (sx * nyq - sy * nxq);
-          meff = mass[a];
-          reff = ra;
-        }
-        const double vnq = vrx * nxq + vry * nyq + vrz * nzq;
-        S.i[k] = static_cast<std::uint32_t>(a);
-        S.j[k] = c;
-        S.slot[k] = q;
-        S.gap[k] = gap;
-        S.nx[k] = nxq;
-        S.ny[k] = nyq;
-        S.nz[k] = nzq;
-        S.vn[k] = vnq;
-        S.vtx[k] = vrx - vnq * nxq;
-        S.vty[k] = vry - vnq * nyq;
-        S.vtz[k] = vrz - vnq * nzq;
-        if (roll) {
-          S.wrx[k] = wxa - (walls ? 0.0 : wx[c]);
-          S.wry[k] = wya - (walls ? 0.0 : wy[c]);
-          S.wrz[k] = wza - (walls ? 0.0 : wz[c]);
-        }
-        S.rad_i[k] = ra;
-        S.rad_j[k] = rc;
-        S.r_eff[k] = reff;
-        S.m_eff[k] = meff;
-        if (stride) std::copy_n(&lhist[static_cast<std::size_t>(q) * stride], stride, &S.hist[k * stride]);
-        if (++k == kBatch) {
-          flush(k);
-          k = 0;
         }
       }
-    }
-    flush(k);
-    S.touched_lo = lo;
-    S.touched_hi = hi;
-    S.kernel_seconds += seconds_since(t0) - stage_time;
+      flush(k);
+      S.touched_lo = std::min(S.touched_lo, lo);
+      S.touched_hi = std::max(S.touched_hi, hi);
+      S.kernel_seconds += seconds_since(t0) - stage_time;
     } catch (...) {
       S.error = std::current_exception();
     }
+  };
+  // small systems: one thread runs every range (thread start-up would cost more)
+  const int team = rows.pairs() >= kParallelMinPairs ? nthreads_ : 1;
+  if (team == 1) {
+    for (int t = 0; t < nthreads_; ++t) process(t);
+  } else {
+#pragma omp parallel num_threads(team)
+    for (int t = omp_get_thread_num(); t < nthreads_; t += omp_get_num_threads()) process(t);
   }
   for (auto &sp : scratch_)
     if (sp->error) std::rethrow_exception(sp->error);
+}
+
+// Diagnosis after a non-finite state: the first pair whose stage output is not finite.
+void Simulation::check_batch_finite(const ThreadScratch &S, std::size_t k, const PairStage &st,
+                                    bool walls) const {
+  for (std::size_t q = 0; q < k; ++q) {
+    const double v = S.fn[q] + S.ftx[q] + S.fty[q] + S.ftz[q] + S.tqx[q] + S.tqy[q] + S.tqz[q];
+    if (std::isfinite(v)) continue;
+    std::ostringstream m;
+    m << "non-finite force at step " << step_ << " (t = " << time_ << " s) in stage " << st.name
+      << " (" << st.instance->label() << ") on the pair particle id " << p_.id[S.i[q]] << " - "
+      << (walls ? "wall '" + wall_names_[S.j[q]] + "'" : "particle id " + std::to_string(p_.id[S.j[q]]))
+      << ": gap = " << S.gap[q] << " m, vn = " << S.vn[q] << " m/s, fn = " << S.fn[q] << " N, ft = ("
+      << S.ftx[q] << ", " << S.fty[q] << ", " << S.ftz[q] << ") N";
+    throw NonFiniteError(m.str());
+  }
 }
 
 void Simulation::compute_forces() {
@@ -460,9 +538,14 @@ void Simulation::compute_forces() {
   std::fill(p_.tz.begin(), p_.tz.end(), 0.0);
   for (std::size_t t = 1; t < scratch_.size(); ++t) {
     ThreadScratch &S = *scratch_[t];
-    for (auto *v : {&S.fx, &S.fy, &S.fz, &S.tx, &S.ty, &S.tz}) v->assign(n, 0.0);
+    // buffers are kept zero outside the window of the last pass (cleared after the
+    // reduction); a change of particle count resets them
+    if (S.fx.size() != n)
+      for (auto *v : {&S.fx, &S.fy, &S.fz, &S.tx, &S.ty, &S.tz}) v->assign(n, 0.0);
   }
   for (auto &s : scratch_) {
+    s->touched_lo = n;
+    s->touched_hi = 0;
     s->elastic = 0;
     s->vi.clear();
     s->vj.clear();
@@ -484,6 +567,7 @@ void Simulation::compute_forces() {
       p_.tx[a] += S.tx[a];
       p_.ty[a] += S.ty[a];
       p_.tz[a] += S.tz[a];
+      S.fx[a] = S.fy[a] = S.fz[a] = S.tx[a] = S.ty[a] = S.tz[a] = 0.0;
     }
   }
   double el = 0;
@@ -619,7 +703,7 @@ void Simulation::step() {
     const double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
     const double *__restrict im = p_.inv_mass.data(), *__restrict ii = p_.inv_inertia.data();
     const double gx = gx_, gy = gy_, gz = gz_, dt = dt_;
-#pragma omp parallel for simd schedule(static) num_threads(nthreads_)
+#pragma omp parallel for simd schedule(static) num_threads(nthreads_) if (n0 >= kParallelMinParticles)
     for (std::size_t a = 0; a < n0; ++a) {
       vx[a] += h * (fx[a] * im[a] + gx);
       vy[a] += h * (fy[a] * im[a] + gy);
@@ -644,7 +728,7 @@ void Simulation::step() {
     const double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
     const double *__restrict im = p_.inv_mass.data(), *__restrict ii = p_.inv_inertia.data();
     const double gx = gx_, gy = gy_, gz = gz_;
-#pragma omp parallel for simd schedule(static) reduction(+ : check) num_threads(nthreads_)
+#pragma omp parallel for simd schedule(static) reduction(+ : check) num_threads(nthreads_) if (n >= kParallelMinParticles)
     for (std::size_t a = 0; a < n; ++a) {
       vx[a] += h * (fx[a] * im[a] + gx);
       vy[a] += h * (fy[a] * im[a] + gy);

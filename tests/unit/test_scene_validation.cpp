@@ -317,12 +317,12 @@ TEST(SceneValidation, Walls) {
   EXPECT_TRUE(contains(issue_at(issues_of(s), "walls").message, "\"box\""));
 }
 
-// Random pack capacity: N pi d^3 / 6 <= 0.58 prod(L_k - d), the region shrunk by one
+// Random pack capacity: N pi d^3 / 6 <= 0.38 prod(L_k - d), the region shrunk by one
 // radius on each side.
 TEST(SceneValidation, RandomPackCapacity) {
   const double d = 0.002;
   const double room = (0.1 - d) * (0.1 - d) * (0.2 - d);
-  const auto max = static_cast<long long>(std::floor(0.58 * room / (std::numbers::pi / 6 * d * d * d)));
+  const auto max = static_cast<long long>(std::floor(0.38 * room / (std::numbers::pi / 6 * d * d * d)));
   ASSERT_GT(max, 1000);
   json s = base_scene();
   s["particles"][0]["count"] = max;

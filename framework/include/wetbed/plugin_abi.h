@@ -24,6 +24,9 @@
 #ifndef WETBED_PLUGIN_ABI_H
 #define WETBED_PLUGIN_ABI_H
 
+#ifdef __cplusplus
+#include <cstddef> /* defines _GLIBCXX_USE_CXX11_ABI for the fingerprint below */
+#endif
 #include <stddef.h>
 #include <stdint.h>
 

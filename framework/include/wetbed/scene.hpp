@@ -7,6 +7,7 @@
 // configs/schema/scene.schema.json.
 #pragma once
 
+#include <wetbed/errors.hpp>
 #include <wetbed/registry.hpp>
 
 #include <nlohmann/json.hpp>

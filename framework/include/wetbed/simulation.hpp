@@ -64,7 +64,10 @@ class Simulation {
   struct ThreadScratch;
   void compute_forces();
   void pair_pass(bool walls, bool diagnose);
+  template <bool walls, bool roll>
+  void pair_pass_t(bool diagnose);
   void check_finite();
+  void check_batch_finite(const ThreadScratch &S, std::size_t k, const PairStage &st, bool walls) const;
   void diagnose_non_finite();
   void run_analysis(bool final_call);
   void remove_outlet_crossings(std::vector<std::uint32_t> &order);
