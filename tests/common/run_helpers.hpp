@@ -8,9 +8,16 @@
 //   auto traj = wbtest::read_trajectory(r.dir / "trajectory.csv");
 //   auto summary = wbtest::read_json(r.dir / "summary.json");
 //
+// For runs inside the test process (tests/unit/test_kernel_*.cpp):
+//   const wetbed::Scene scene = wbtest::resolve(json);   // plugins of the build
+//   wetbed::Simulation sim(scene, nullptr, opts);
+//
 // Run folders live under WETBED_BINARY_DIR/test_runs/<tag>-<pid> (kept for inspection,
 // replaced by the next run with the same tag and pid).
 #pragma once
+
+#include <wetbed/registry.hpp>
+#include <wetbed/scene.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -208,6 +215,21 @@ inline ContactWindow contact_window(const std::vector<double> &t, const std::vec
   w.t_start = w.first > 0 ? cross(w.first - 1, w.first) : t[w.first];
   w.t_end = w.last + 1 < gap.size() ? cross(w.last, w.last + 1) : t[w.last];
   return w;
+}
+
+// The registry with the build's plugin folder loaded, once per test process.
+inline const wetbed::PluginRegistry &registry() {
+  static wetbed::PluginRegistry *r = [] {
+    auto *reg = new wetbed::PluginRegistry();
+    reg->load_directories({WETBED_TEST_PLUGIN_DIR});
+    return reg;
+  }();
+  return *r;
+}
+
+// Validates and resolves a scene with the build's plugins (throws wetbed::InputError).
+inline wetbed::Scene resolve(const nlohmann::json &scene) {
+  return wetbed::resolve_scene(scene, registry());
 }
 
 }  // namespace wbtest
