@@ -165,6 +165,16 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
     std::copy(tcol[t].begin(), tcol[t].end(), pp_.col.begin() + pp_.row[first]);
     std::copy(twall[t].begin(), twall[t].end(), pw_.col.begin() + pw_.row[first]);
   }
+  pp_.m_eff.resize(pp_.col.size());
+  pp_.r_eff.resize(pp_.col.size());
+  for (std::size_t a = 0; a < n; ++a) {
+    const double ma = p.mass[a], ra = p.radius[a];
+    for (std::uint32_t q = pp_.row[a]; q < pp_.row[a + 1]; ++q) {
+      const std::uint32_t b = pp_.col[q];
+      pp_.m_eff[q] = ma * p.mass[b] / (ma + p.mass[b]);
+      pp_.r_eff[q] = ra * p.radius[b] / (ra + p.radius[b]);
+    }
+  }
   pp_.hist.assign(pp_.col.size() * hs_pp_, 0.0);
   pw_.hist.assign(pw_.col.size() * hs_pw_, 0.0);
   if (have_old && (hs_pp_ || hs_pw_)) {

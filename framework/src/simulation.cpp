@@ -208,14 +208,16 @@ inline void copy_slots(const double *__restrict from, double *__restrict to, std
     default: std::memcpy(to, from, k * sizeof(double));
   }
 }
-// A pair out of range loses its history; reading first avoids dirtying cache lines of
-// the many pairs whose history is already clear.
-inline void clear_history(double *h, std::size_t k) {
-  for (std::size_t s = 0; s < k; ++s)
-    if (h[s] != 0.0) {
-      for (std::size_t r = 0; r < k; ++r) h[r] = 0.0;
-      return;
-    }
+// History of a candidate pair times 1 (in range) or 0 (out of range: it loses its
+// history), without a branch.
+inline void scale_slots(double *__restrict h, std::size_t k, double m) {
+  if (k == 3) {
+    h[0] *= m;
+    h[1] *= m;
+    h[2] *= m;
+  } else {
+    for (std::size_t s = 0; s < k; ++s) h[s] *= m;
+  }
 }
 }  // namespace
 
@@ -262,6 +264,7 @@ void Simulation::pair_pass_t(bool diagnose) {
       const double *__restrict rad = P.radius.data(), *__restrict mass = P.mass.data();
       const std::uint32_t *__restrict rowp = rows.row.data();
       const std::uint32_t *__restrict col = rows.col.data();
+      const double *__restrict pmeff = rows.m_eff.data(), *__restrict preff = rows.r_eff.data();
       double *__restrict lhist = rows.hist.data();
       // batch columns
       std::uint32_t *__restrict bi = S.i.data(), *__restrict bj = S.j.data(), *__restrict bslot = S.slot.data();
@@ -406,93 +409,104 @@ void Simulation::pair_pass_t(bool diagnose) {
         S.kernel_items += k;
       };
 
-      std::size_t k = 0;
-      for (std::size_t a = rb; a < re; ++a) {
-        const double xa = x[a], ya = y[a], za = z[a], ra = rad[a], ma = mass[a];
-        const double vxa = vx[a], vya = vy[a], vza = vz[a];
-        const double wxa = wx[a], wya = wy[a], wza = wz[a];
-        const std::uint32_t qe = rowp[a + 1];
-        for (std::uint32_t q = rowp[a]; q < qe; ++q) {
-          const std::uint32_t c = col[q];
+      // Two passes per batch. (1) Over the candidate pairs of the list: which are in range?
+      // Branch-free compaction (an in-range test is a coin flip for the predictor in a
+      // dense bed); pairs out of range lose their history. (2) Over the in-range pairs:
+      // the geometry and kinematics the stages read.
+      auto gather = [&](std::size_t k) {
+        for (std::size_t e = 0; e < k; ++e) {
+          const std::uint32_t a = bi[e], q = bslot[e], c = col[q];
+          const double ra = rad[a];
           double nxq, nyq, nzq, gap, rc, meff, reff, vrx, vry, vrz;
           if constexpr (!walls) {
-            const double dx = x[c] - xa, dy = y[c] - ya, dz = z[c] - za;
+            const double dx = x[c] - x[a], dy = y[c] - y[a], dz = z[c] - z[a];
             rc = rad[c];
-            const double cut = ra + rc + range;
-            const double d2 = dx * dx + dy * dy + dz * dz;
-            if (d2 >= cut * cut) {
-              clear_history(lhist + static_cast<std::size_t>(q) * stride, stride);
-              continue;
-            }
-            const double dist = std::sqrt(d2);
+            const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
             const double inv = 1.0 / dist;
             nxq = dx * inv;
             nyq = dy * inv;
             nzq = dz * inv;
             gap = dist - ra - rc;
             // contact-point relative velocity: v_i - v_j + (R_i w_i + R_j w_j) x n
-            const double sx = ra * wxa + rc * wx[c], sy = ra * wya + rc * wy[c], sz = ra * wza + rc * wz[c];
-            vrx = vxa - vx[c] + (sy * nzq - sz * nyq);
-            vry = vya - vy[c] + (sz * nxq - sx * nzq);
-            vrz = vza - vz[c] + (sx * nyq - sy * nxq);
-            const double mc = mass[c];
-            meff = ma * mc / (ma + mc);
-            reff = ra * rc / (ra + rc);
+            const double sx = ra * wx[a] + rc * wx[c], sy = ra * wy[a] + rc * wy[c],
+                         sz = ra * wz[a] + rc * wz[c];
+            vrx = vx[a] - vx[c] + (sy * nzq - sz * nyq);
+            vry = vy[a] - vy[c] + (sz * nxq - sx * nzq);
+            vrz = vz[a] - vz[c] + (sx * nyq - sy * nxq);
+            // pair constants computed once per neighbour build (no division here)
+            meff = pmeff[q];
+            reff = preff[q];
           } else {
             const PlaneWall &w = W[c];
-            const double dist = (xa - w.px) * w.nx + (ya - w.py) * w.ny + (za - w.pz) * w.nz;
-            gap = dist - ra;
-            if (gap >= range) {
-              clear_history(lhist + static_cast<std::size_t>(q) * stride, stride);
-              continue;
-            }
+            gap = (x[a] - w.px) * w.nx + (y[a] - w.py) * w.ny + (z[a] - w.pz) * w.nz - ra;
             // normal from the particle towards the wall
             nxq = -w.nx;
             nyq = -w.ny;
             nzq = -w.nz;
             rc = 0;
-            const double sx = ra * wxa, sy = ra * wya, sz = ra * wza;
-            vrx = vxa + (sy * nzq - sz * nyq);
-            vry = vya + (sz * nxq - sx * nzq);
-            vrz = vza + (sx * nyq - sy * nxq);
-            meff = ma;
+            const double sx = ra * wx[a], sy = ra * wy[a], sz = ra * wz[a];
+            vrx = vx[a] + (sy * nzq - sz * nyq);
+            vry = vy[a] + (sz * nxq - sx * nzq);
+            vrz = vz[a] + (sx * nyq - sy * nxq);
+            meff = mass[a];
             reff = ra;
           }
           const double vnq = vrx * nxq + vry * nyq + vrz * nzq;
-          bi[k] = static_cast<std::uint32_t>(a);
-          bj[k] = c;
-          bslot[k] = q;
-          bgap[k] = gap;
-          bnx[k] = nxq;
-          bny[k] = nyq;
-          bnz[k] = nzq;
-          bvn[k] = vnq;
-          bvtx[k] = vrx - vnq * nxq;
-          bvty[k] = vry - vnq * nyq;
-          bvtz[k] = vrz - vnq * nzq;
+          bj[e] = c;
+          bgap[e] = gap;
+          bnx[e] = nxq;
+          bny[e] = nyq;
+          bnz[e] = nzq;
+          bvn[e] = vnq;
+          bvtx[e] = vrx - vnq * nxq;
+          bvty[e] = vry - vnq * nyq;
+          bvtz[e] = vrz - vnq * nzq;
           if constexpr (roll) {
             if constexpr (walls) {
-              bwrx[k] = wxa;
-              bwry[k] = wya;
-              bwrz[k] = wza;
+              bwrx[e] = wx[a];
+              bwry[e] = wy[a];
+              bwrz[e] = wz[a];
             } else {
-              bwrx[k] = wxa - wx[c];
-              bwry[k] = wya - wy[c];
-              bwrz[k] = wza - wz[c];
+              bwrx[e] = wx[a] - wx[c];
+              bwry[e] = wy[a] - wy[c];
+              bwrz[e] = wz[a] - wz[c];
             }
           }
-          bri[k] = ra;
-          brj[k] = rc;
-          breff[k] = reff;
-          bmeff[k] = meff;
-          copy_slots(lhist + static_cast<std::size_t>(q) * stride, bhist + k * stride, stride);
-          if (++k == kBatch) {
-            flush(k);
+          bri[e] = ra;
+          brj[e] = rc;
+          breff[e] = reff;
+          bmeff[e] = meff;
+          copy_slots(lhist + static_cast<std::size_t>(q) * stride, bhist + e * stride, stride);
+        }
+        flush(k);
+      };
+
+      std::size_t k = 0;
+      for (std::size_t a = rb; a < re; ++a) {
+        const double xa = x[a], ya = y[a], za = z[a], ra = rad[a];
+        const std::uint32_t qe = rowp[a + 1];
+        for (std::uint32_t q = rowp[a]; q < qe; ++q) {
+          const std::uint32_t c = col[q];
+          bool in;
+          if constexpr (!walls) {
+            const double dx = x[c] - xa, dy = y[c] - ya, dz = z[c] - za;
+            const double cut = ra + rad[c] + range;
+            in = dx * dx + dy * dy + dz * dz < cut * cut;
+          } else {
+            const PlaneWall &w = W[c];
+            in = (xa - w.px) * w.nx + (ya - w.py) * w.ny + (za - w.pz) * w.nz - ra < range;
+          }
+          bi[k] = static_cast<std::uint32_t>(a);
+          bslot[k] = q;
+          if (stride) scale_slots(lhist + static_cast<std::size_t>(q) * stride, stride, in ? 1.0 : 0.0);
+          k += in ? 1 : 0;
+          if (k == kBatch) {
+            gather(k);
             k = 0;
           }
         }
       }
-      flush(k);
+      gather(k);
       S.touched_lo = std::min(S.touched_lo, lo);
       S.touched_hi = std::max(S.touched_hi, hi);
       S.kernel_seconds += seconds_since(t0) - stage_time;

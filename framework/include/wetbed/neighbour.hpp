@@ -29,6 +29,8 @@ struct PairRows {
   std::vector<std::uint32_t> row;  // size n + 1
   std::vector<std::uint32_t> col;  // partner particle (or wall) index
   std::vector<double> hist;        // col.size() * hist_stride
+  // pair constants (particle pairs only): reduced mass and radius, set at each build
+  std::vector<double> m_eff, r_eff;
   std::size_t pairs() const { return col.size(); }
 };
 
