@@ -1,0 +1,16 @@
+# Benchmarks (not part of ctest): the Google Benchmark micro-benchmarks of the pair
+# kernels and the neighbour build, and the whole-scene harness bench/run_bench.sh.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "wetbed: Google Benchmark not found (Debian: libbenchmark-dev): "
+                 "skipping bench/ (wetbed_microbench)")
+  return()
+endif()
+
+add_executable(wetbed_microbench microbench.cpp)
+target_link_libraries(wetbed_microbench PRIVATE wetbed wetbed_warnings benchmark::benchmark)
+# the contact plugin is loaded from the build tree's plugin folder at run time
+target_compile_definitions(wetbed_microbench PRIVATE
+  WETBED_BENCH_PLUGIN_DIR="${WETBED_PLUGIN_OUTPUT_DIR}")
+add_dependencies(wetbed_microbench wetbed_plugins)
+set_target_properties(wetbed_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
