@@ -361,7 +361,8 @@ void Simulation::pair_pass_t(bool diagnose) {
           const double cx = nyq * ftzq - nzq * ftyq;
           const double cy = nzq * ftxq - nxq * ftzq;
           const double cz = nxq * ftyq - nyq * ftxq;
-          const double ra = bri[q];
+          const double half_gap = 0.5 * bgap[q];
+          const double ra = bri[q] + half_gap;  // lever arm, as in the gather
           fx[a] += Fx;
           fy[a] += Fy;
           fz[a] += Fz;
@@ -378,7 +379,7 @@ void Simulation::pair_pass_t(bool diagnose) {
           hi = std::max<std::size_t>(hi, a + 1);
           if constexpr (!walls) {
             const std::uint32_t c = bj[q];
-            const double rc = brj[q];
+            const double rc = brj[q] + half_gap;
             double tjx = rc * cx, tjy = rc * cy, tjz = rc * cz;
             if constexpr (roll) {
               tjx -= btqx[q];
@@ -427,9 +428,13 @@ void Simulation::pair_pass_t(bool diagnose) {
             nyq = dy * inv;
             nzq = dz * inv;
             gap = dist - ra - rc;
-            // contact-point relative velocity: v_i - v_j + (R_i w_i + R_j w_j) x n
-            const double sx = ra * wx[a] + rc * wx[c], sy = ra * wy[a] + rc * wy[c],
-                         sz = ra * wz[a] + rc * wz[c];
+            // contact point in the middle of the overlap (or gap): lever arms
+            // l_i = R_i + gap/2, l_j = R_j + gap/2 add up to the distance, so the tangential
+            // couple conserves angular momentum exactly. Relative velocity there:
+            // v_i - v_j + (l_i w_i + l_j w_j) x n
+            const double li = ra + 0.5 * gap, lj = rc + 0.5 * gap;
+            const double sx = li * wx[a] + lj * wx[c], sy = li * wy[a] + lj * wy[c],
+                         sz = li * wz[a] + lj * wz[c];
             vrx = vx[a] - vx[c] + (sy * nzq - sz * nyq);
             vry = vy[a] - vy[c] + (sz * nxq - sx * nzq);
             vrz = vz[a] - vz[c] + (sx * nyq - sy * nxq);
@@ -444,7 +449,8 @@ void Simulation::pair_pass_t(bool diagnose) {
             nyq = -w.ny;
             nzq = -w.nz;
             rc = 0;
-            const double sx = ra * wx[a], sy = ra * wy[a], sz = ra * wz[a];
+            const double li = ra + 0.5 * gap;  // as for particle pairs
+            const double sx = li * wx[a], sy = li * wy[a], sz = li * wz[a];
             vrx = vx[a] + (sy * nzq - sz * nyq);
             vry = vy[a] + (sz * nxq - sx * nzq);
             vrz = vz[a] + (sx * nyq - sy * nxq);

@@ -167,11 +167,14 @@ typedef struct wb_knob {
  *   gap = surface-to-surface distance, < 0 in overlap (overlap delta = -gap)
  *   vn  = (v_i - v_j) . n, > 0 when approaching
  *   vt  = tangential part of the relative velocity of i's contact point w.r.t. j's:
- *         v_rel = v_i - v_j + (R_i w_i + R_j w_j) x n,  vt = v_rel - (v_rel . n) n
+ *         v_rel = v_i - v_j + (l_i w_i + l_j w_j) x n,  vt = v_rel - (v_rel . n) n,
+ *         with lever arms l_i = R_i + gap/2, l_j = R_j + gap/2 (the contact point is the
+ *         middle of the overlap; l_i + l_j = the centre distance, so the tangential
+ *         couple conserves angular momentum exactly; a wall has l_j = 0)
  *   r_eff = R_i R_j / (R_i + R_j) (R_i for a wall), m_eff likewise (m_i for a wall).
  * Outputs are ADDED to by the stages in order (normal, cohesion, tangential, rolling):
  *   fn  > 0 repulsive; the force on i is  -fn n + ft,  on j the opposite.
- *   ft  tangential force on i; the host applies torque R_i n x ft on i, R_j n x ft on j.
+ *   ft  tangential force on i; the host applies torque l_i n x ft on i, l_j n x ft on j.
  *   tq  extra torque on i (rolling resistance); the host applies -tq on j.
  *   e_elastic (may be NULL): stored elastic energy of the pair, for energy diagnostics.
  * History: `hist` points at this model's slots for pair 0; pair k's slots start at
