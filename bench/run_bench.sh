@@ -5,7 +5,7 @@
 #   bash bench/run_bench.sh [prep|time|all]          (default: all = prep, then time)
 #
 # prep: the two states, prepared once and cached in $BENCH_DIR (skipped when the cache
-#       matches the scenes and settings):
+#       matches the scenes and settings; delete $BENCH_DIR to redo it with a new build):
 #         settled  -- configs/bench/settled_bed.json run to its end (SETTLE_END), its final
 #                     `vtk` snapshot turned into a list-insertion scene by
 #                     tools/state_to_scene.py
@@ -32,6 +32,8 @@
 #   BENCH_DIR     cache and run folders (default /tmp/wetbed_bench)
 #   RESULTS_DIR   where the tables go (default bench/results)
 #   WETBED        the wetbed executable (default build/bin/wetbed)
+#   PREP_THREADS  threads of the untimed preparation runs (1)
+#   NWARM         the peers' untimed steps before each timed run (500; read by run_peers.sh)
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -106,12 +108,12 @@ wetbed_run() {
 prep_wetbed() {
   local vtk='effects.analysis=[{"model":"vtk","every":1e9}]'  # t = 0 and the final state
   local stamp_s stamp_a
-  stamp_s="settle_end=$SETTLE_END $(sha "$SETTLED_SCENE" "$WETBED")"
+  stamp_s="settle_end=$SETTLE_END $(sha "$SETTLED_SCENE")"
   if [[ -f "$BENCH_DIR/settled_state.json" && "$(cat "$BENCH_DIR/settled_state.stamp" 2>/dev/null)" == "$stamp_s" ]]; then
     echo "settled state: cached ($BENCH_DIR/settled_state.json)"
   else
     say "wetbed prep: settling configs/bench/settled_bed.json for $SETTLE_END s (untimed)"
-    wetbed_run prep_settle "$SETTLED_SCENE" "${PREP_THREADS:-2}" --set "time.end=$SETTLE_END" --set "$vtk"
+    wetbed_run prep_settle "$SETTLED_SCENE" "${PREP_THREADS:-1}" --set "time.end=$SETTLE_END" --set "$vtk"
     "$PY" tools/state_to_scene.py "$BENCH_DIR/runs/prep_settle" "$SETTLED_SCENE" "$BENCH_DIR/settled_state.json"
     echo "$stamp_s" >"$BENCH_DIR/settled_state.stamp"
     rm -f "$BENCH_DIR/agitated_state.stamp"
@@ -123,7 +125,7 @@ prep_wetbed() {
     say "wetbed prep: agitating the settled bed for $AGITATE_STEPS steps (untimed)"
     "$PY" tools/state_to_scene.py "$BENCH_DIR/runs/prep_settle" "$AGITATED_SCENE" "$BENCH_DIR/agitate_start.json" \
       --gaussian-velocity "$SIGMA" --seed "$SEED"
-    wetbed_run prep_agitate "$BENCH_DIR/agitate_start.json" "${PREP_THREADS:-2}" \
+    wetbed_run prep_agitate "$BENCH_DIR/agitate_start.json" "${PREP_THREADS:-1}" \
       --set "time.end=$(end_of "$AGITATE_STEPS")" --set "$vtk"
     "$PY" tools/state_to_scene.py "$BENCH_DIR/runs/prep_agitate" "$AGITATED_SCENE" "$BENCH_DIR/agitated_state.json"
     echo "$stamp_a" >"$BENCH_DIR/agitated_state.stamp"
