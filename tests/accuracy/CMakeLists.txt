@@ -1,0 +1,2 @@
+# Accuracy studies (label accuracy: excluded from the default run, ctest -L accuracy).
+wetbed_add_test(test_accuracy_dem_step SOURCES test_accuracy_dem_step.cpp LABELS accuracy)
