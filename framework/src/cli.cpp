@@ -82,14 +82,16 @@ Args parse_args(int argc, char **argv) {
   return a;
 }
 
-void print_issues(const InputError &e) {
-  if (e.issues().empty()) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+// A scene problem has a JSON path; a command-line problem is one path-less message.
+void print_issues(const InputError &e, const std::string &what) {
+  const auto &issues = e.issues();
+  if (issues.empty() || (issues.size() == 1 && issues[0].path.empty())) {
+    std::fprintf(stderr, "error: %s\n", issues.empty() ? e.what() : issues[0].message.c_str());
     return;
   }
-  std::fprintf(stderr, "error: the scene is invalid (%zu problem%s):\n", e.issues().size(),
-               e.issues().size() == 1 ? "" : "s");
-  for (const Issue &i : e.issues()) std::fprintf(stderr, "  %s\n", i.str().c_str());
+  std::fprintf(stderr, "error: %s is invalid (%zu problem%s):\n", what.c_str(), issues.size(),
+               issues.size() == 1 ? "" : "s");
+  for (const Issue &i : issues) std::fprintf(stderr, "  %s\n", i.str().c_str());
 }
 
 void setup_stderr_logger(bool quiet) {
@@ -133,8 +135,7 @@ int cmd_describe(const Args &a) {
   for (auto &d : PluginRegistry::default_search_paths()) dirs.push_back(d);
   reg.load_directories(dirs);
   auto d = reg.describe(a.positional[0]);
-  if (!d) throw InputError({Issue{"MODEL", "\"" + a.positional[0] + "\"",
-                                  reg.unknown_model_message(a.positional[0], std::nullopt)}});
+  if (!d) throw InputError(reg.unknown_model_message(a.positional[0], std::nullopt));
   if (a.json) {
     std::cout << d->dump(2) << "\n";
     return kExitOk;
@@ -147,9 +148,11 @@ int cmd_describe(const Args &a) {
     std::cout << "  " << p.value("name", "") << " (" << p.value("type", "");
     if (!p.value("unit", std::string()).empty()) std::cout << ", " << p.value("unit", "");
     std::cout << ")";
-    if (p.contains("min") || p.contains("max"))
-      std::cout << " range " << (p.contains("min") ? p["min"].dump() : "-inf") << " .. "
-                << (p.contains("max") ? p["max"].dump() : "inf");
+    if (p.contains("min") || p.contains("max"))  // interval notation: ( ) exclusive, [ ] inclusive
+      std::cout << " in " << (p.value("min_exclusive", false) || !p.contains("min") ? "(" : "[")
+                << (p.contains("min") ? p["min"].dump() : "-inf") << ", "
+                << (p.contains("max") ? p["max"].dump() : "inf")
+                << (p.value("max_exclusive", false) || !p.contains("max") ? ")" : "]");
     if (p.value("required", false)) std::cout << " required";
     else if (p.contains("default")) std::cout << " default " << p["default"].dump();
     if (p.contains("choices")) std::cout << " choices " << p["choices"].dump();
@@ -248,7 +251,9 @@ int cli_main(int argc, char **argv) {
     throw InputError("unknown command '" + a.command + "'" +
                      (dym.empty() ? std::string() : "; did you mean '" + dym + "'?") + "\n" + kUsage);
   } catch (const InputError &e) {
-    print_issues(e);
+    print_issues(e, argc >= 3 && (std::string(argv[1]) == "run" || std::string(argv[1]) == "check")
+                        ? "the scene " + std::string(argv[2])
+                        : "the input");
     return kExitInvalidInput;
   } catch (const NonFiniteError &e) {
     std::fprintf(stderr, "error: the run turned non-finite: %s\n", e.what());
