@@ -156,18 +156,13 @@ TEST(KernelConservation, AngularMomentumToRoundOffWithCentralForcesAndRollingCou
   for (const auto &c : central_combinations()) EXPECT_LT(max_angular_momentum_drift(c), 1e-13) << c.name;
 }
 
-// KNOWN KERNEL DEFECT (fails until simulation.cpp changes; see the verification report).
-// With a tangential force F_t the kernel applies the torques R_i n × F_t on i and
-// R_j n × F_t on j (simulation.cpp, pair loop: "T_i = R_i n x ft"), lever arms summing to
-// R_i + R_j, while the centres are d = R_i + R_j - delta apart. The pair's forces
-// -F and +F at the two centres then carry the moment -d n × F_t, so every tangential
-// contact changes the total L by delta n × F_t per unit time: seen 4e-6 .. 6e-6 of
-// sum |L_i| over 1000 steps here, falling ~45x when k rises 100x (delta 10x smaller):
-// an O(delta/R) defect, not round-off. The fix conserves L exactly: lever arms
-// R_i - delta/2 and R_j - delta/2 (the contact point midway in the overlap, as LAMMPS
-// pair granular's dist_to_contact), used both for the torques and for the contact-point
-// velocity v_i - v_j + ((R_i - delta/2) w_i + (R_j - delta/2) w_j) × n.
-TEST(KernelConservation, KNOWN_DEFECT_AngularMomentumWithTangentialForces) {
+// With tangential forces L is conserved only if the lever arms of the two torques add up
+// to the distance of the centres: the kernel puts the contact point midway in the overlap,
+// l_i = R_i + gap/2, l_j = R_j + gap/2 (simulation.cpp), for the torques and for the
+// contact-point velocity. With lever arms R_i and R_j instead (the kernel before commit
+// 0982067) each tangential contact changed L by delta n × F_t: 4e-6 .. 6e-6 of sum |L_i|
+// over these 1000 steps, an O(delta/R) defect that this test caught.
+TEST(KernelConservation, AngularMomentumToRoundOffWithTangentialForces) {
   for (const auto &c : combinations()) EXPECT_LT(max_angular_momentum_drift(c), 1e-12) << c.name;
 }
 
