@@ -712,8 +712,9 @@ void Simulation::step() {
   const double h = 0.5 * dt_;
   // analysis due at the end of this step? then collect what its view needs
   want_pairs_in_view_ = false;
+  // a sample is taken on the step nearest to its scheduled time
   for (const AnalysisStage &a : analysis_)
-    if (time_ + dt_ >= a.next - 1e-9 * dt_) want_pairs_in_view_ = true;
+    if (time_ + dt_ >= a.next - 0.5 * dt_) want_pairs_in_view_ = true;
   {
     ScopedTimer tm(timers_, t_integrate_, n0);
     double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
@@ -759,8 +760,8 @@ void Simulation::step() {
       check += vx[a] + vy[a] + vz[a] + wx[a] + wy[a] + wz[a];
     }
   }
-  time_ += dt_;
   ++step_;
+  time_ = static_cast<double>(step_) * dt_;  // not accumulated: no drift over 1e6 steps
   if (!std::isfinite(check)) diagnose_non_finite();
 }
 
@@ -814,7 +815,7 @@ wb_state_view Simulation::make_view(bool final_call) {
 
 void Simulation::run_analysis(bool final_call) {
   for (AnalysisStage &a : analysis_) {
-    if (!final_call && time_ < a.next - 1e-9 * dt_) continue;
+    if (!final_call && time_ < a.next - 0.5 * dt_) continue;
     const auto t0 = Timers::clock::now();
     wb_state_view v = make_view(final_call);
     v.wall_seconds = wall_seconds_;
@@ -826,7 +827,7 @@ void Simulation::run_analysis(bool final_call) {
     if (obs) a.observables = obs;
     if (a.every > 0) {
       // next sample time on the grid start + k * every, strictly after now
-      const double k = std::floor((time_ - a.start) / a.every + 1e-9) + 1;
+      const double k = std::floor((time_ - a.start + 0.5 * dt_) / a.every) + 1;
       a.next = a.start + k * a.every;
     } else {
       a.next = time_;

@@ -65,6 +65,7 @@ class CoulombHistory {
     double *__restrict ftx = b.ftx, *__restrict fty = b.fty, *__restrict ftz = b.ftz;
     double *__restrict en = b.e_elastic;
     double *__restrict hist = b.hist;
+    double last_m = -1.0, eta_last = 0.0;
     for (size_t p = 0; p < n; ++p) {
       double *__restrict xi = hist + p * stride;
       if (!(gap[p] < 0.0)) {  // in range of a longer-range stage but not touching
@@ -76,7 +77,13 @@ class CoulombHistory {
       x += vtx[p] * dt;
       y += vty[p] * dt;
       z += vtz[p] * dt;
-      const double eta = two_ratio_sqrt_k * std::sqrt(m_eff[p]);
+      // sqrt(m_eff) changes only between particle sizes: reuse it (a monodisperse bed
+      // takes the sqrt once per batch)
+      if (m_eff[p] != last_m) {
+        last_m = m_eff[p];
+        eta_last = two_ratio_sqrt_k * std::sqrt(last_m);
+      }
+      const double eta = eta_last;
       double fx = -k * x - eta * vtx[p];
       double fy = -k * y - eta * vty[p];
       double fz = -k * z - eta * vtz[p];

@@ -49,16 +49,10 @@ TEST(KernelSchedule, StepCountAndFreeFall) {
   }
 }
 
-// KNOWN KERNEL DEFECT (fails until simulation.cpp changes; see the verification report).
-// Simulation::step() accumulates time_ += dt_, so after n steps time_ carries a round-off
-// error of order n eps t (3e-13 s after 12500 steps of 2e-5 s), while the analysis
-// schedule compares against its next sample time with a tolerance of 1e-9 dt (2e-14 s
-// here). Whenever the accumulated time falls just short of a sample time, the sample is
-// taken one step late: configs/verify/settling_bed.json writes energy rows at
-// t = 0.22502, 0.23002, ... 0.25002 instead of 0.225 ... 0.25. Fix: time_ =
-// static_cast<double>(step_) * dt_ after ++step_ (no accumulation), and/or a tolerance of
-// dt/2 in both schedule comparisons (step() and run_analysis()).
-TEST(KernelSchedule, KNOWN_DEFECT_SamplesOnTheirGrid) {
+// Samples fall on their grid start + k every: the time is step * dt (not accumulated,
+// which drifted by n eps t and once put 8 of 121 samples of settling_bed.json one step
+// late), and a sample is taken on the step nearest its scheduled time.
+TEST(KernelSchedule, SamplesOnTheirGrid) {
   const auto r = wbtest::run_scene(write_scene("schedule_scene2", falling_sphere()).string(), "schedule_run2", {});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto tr = wbtest::read_trajectory(r.dir / "trajectory.csv").at(0);
