@@ -19,7 +19,7 @@ namespace wetbed {
 namespace {
 constexpr std::size_t kBatch = 1024;  // pairs per plugin call
 // below these sizes a loop runs on one thread: waking a team costs more than it saves
-constexpr std::size_t kParallelMinPairs = 4096;
+constexpr std::size_t kParallelMinPairs = 2048;
 constexpr std::size_t kParallelMinParticles = 8192;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -143,8 +143,11 @@ Simulation::Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt
     if (!order.empty()) p_.reorder(order);
     nl_.build(p_, walls_, nullptr);
   }
-  ranges_ = nl_.balanced_ranges(nthreads_);
-  scratch_.resize(static_cast<std::size_t>(nthreads_));
+  // one range of particles per thread, for the pair loop and the integrator alike, so
+  // that a thread keeps working on the same memory
+  nranges_ = nthreads_;
+  ranges_ = nl_.balanced_ranges(nranges_);
+  scratch_.resize(static_cast<std::size_t>(nranges_));
   for (auto &s : scratch_) {
     s = std::make_unique<ThreadScratch>();
     s->reserve(hist_stride_, stages_.size());
@@ -241,9 +244,9 @@ void Simulation::pair_pass_t(bool diagnose) {
   ParticleStore &P = p_;
   const PlaneWall *__restrict W = walls_.data();
 
-  // Range t of the static partition writes its forces into buffer t (range 0 straight
-  // into the particles): the result depends on the number of ranges, not on how many
-  // threads happened to run them, so it is deterministic for a given --threads.
+  // Range t of the static partition writes its forces into buffer t (a single range
+  // straight into the particles): the result depends on the number of ranges, not on
+  // which thread ran them or in which order, so it is deterministic for a given --threads.
   auto process = [&](int t) {
     ThreadScratch &S = *scratch_[static_cast<std::size_t>(t)];
     S.error = nullptr;
@@ -252,12 +255,12 @@ void Simulation::pair_pass_t(bool diagnose) {
       double stage_time = 0;
       const std::size_t rb = ranges_[static_cast<std::size_t>(t)];
       const std::size_t re = ranges_[static_cast<std::size_t>(t) + 1];
-      double *__restrict fx = t == 0 ? P.fx.data() : S.fx.data();
-      double *__restrict fy = t == 0 ? P.fy.data() : S.fy.data();
-      double *__restrict fz = t == 0 ? P.fz.data() : S.fz.data();
-      double *__restrict tx = t == 0 ? P.tx.data() : S.tx.data();
-      double *__restrict ty = t == 0 ? P.ty.data() : S.ty.data();
-      double *__restrict tz = t == 0 ? P.tz.data() : S.tz.data();
+      double *__restrict fx = nranges_ == 1 ? P.fx.data() : S.fx.data();
+      double *__restrict fy = nranges_ == 1 ? P.fy.data() : S.fy.data();
+      double *__restrict fz = nranges_ == 1 ? P.fz.data() : S.fz.data();
+      double *__restrict tx = nranges_ == 1 ? P.tx.data() : S.tx.data();
+      double *__restrict ty = nranges_ == 1 ? P.ty.data() : S.ty.data();
+      double *__restrict tz = nranges_ == 1 ? P.tz.data() : S.tz.data();
       const double *__restrict x = P.x.data(), *__restrict y = P.y.data(), *__restrict z = P.z.data();
       const double *__restrict vx = P.vx.data(), *__restrict vy = P.vy.data(), *__restrict vz = P.vz.data();
       const double *__restrict wx = P.wx.data(), *__restrict wy = P.wy.data(), *__restrict wz = P.wz.data();
@@ -523,10 +526,10 @@ void Simulation::pair_pass_t(bool diagnose) {
   // small systems: one thread runs every range (thread start-up would cost more)
   const int team = rows.pairs() >= kParallelMinPairs ? nthreads_ : 1;
   if (team == 1) {
-    for (int t = 0; t < nthreads_; ++t) process(t);
+    for (int t = 0; t < nranges_; ++t) process(t);
   } else {
-#pragma omp parallel num_threads(team)
-    for (int t = omp_get_thread_num(); t < nthreads_; t += omp_get_num_threads()) process(t);
+#pragma omp parallel for schedule(static, 1) num_threads(team)
+    for (int t = 0; t < nranges_; ++t) process(t);
   }
   for (auto &sp : scratch_)
     if (sp->error) std::rethrow_exception(sp->error);
@@ -548,15 +551,11 @@ void Simulation::check_batch_finite(const ThreadScratch &S, std::size_t k, const
   }
 }
 
+// Expects the particles' forces and torques to be zero (the first half-kick clears them
+// as it consumes them).
 void Simulation::compute_forces() {
   const std::size_t n = p_.size();
-  std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
-  std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
-  std::fill(p_.fz.begin(), p_.fz.end(), 0.0);
-  std::fill(p_.tx.begin(), p_.tx.end(), 0.0);
-  std::fill(p_.ty.begin(), p_.ty.end(), 0.0);
-  std::fill(p_.tz.begin(), p_.tz.end(), 0.0);
-  for (std::size_t t = 1; t < scratch_.size(); ++t) {
+  for (std::size_t t = 0; t < scratch_.size() && nranges_ > 1; ++t) {
     ThreadScratch &S = *scratch_[t];
     // buffers are kept zero outside the window of the last pass (cleared after the
     // reduction); a change of particle count resets them
@@ -577,17 +576,31 @@ void Simulation::compute_forces() {
     pair_pass(false, false);
     if (!walls_.empty()) pair_pass(true, false);
   }
-  // deterministic reduction: thread 1..T-1 buffers added in order over their windows
-  for (std::size_t t = 1; t < scratch_.size(); ++t) {
-    ThreadScratch &S = *scratch_[t];
-    for (std::size_t a = S.touched_lo; a < S.touched_hi; ++a) {
-      p_.fx[a] += S.fx[a];
-      p_.fy[a] += S.fy[a];
-      p_.fz[a] += S.fz[a];
-      p_.tx[a] += S.tx[a];
-      p_.ty[a] += S.ty[a];
-      p_.tz[a] += S.tz[a];
-      S.fx[a] = S.fy[a] = S.fz[a] = S.tx[a] = S.ty[a] = S.tz[a] = 0.0;
+  // Deterministic reduction, owner computes: the thread of range t sums every buffer,
+  // in buffer order, into the particles of range t (and clears what it read), so each
+  // core mostly reads its own buffer and writes its own particles.
+  if (nranges_ > 1) {
+#pragma omp parallel for schedule(static, 1) num_threads(nthreads_) if (n >= kParallelMinParticles)
+    for (int t = 0; t < nranges_; ++t) {
+      const std::size_t b = ranges_[static_cast<std::size_t>(t)], e = ranges_[static_cast<std::size_t>(t) + 1];
+      for (int r = 0; r < nranges_; ++r) {
+        ThreadScratch &S = *scratch_[static_cast<std::size_t>(r)];
+        const std::size_t lo = std::max(b, S.touched_lo), hi = std::min(e, S.touched_hi);
+        double *__restrict bx = S.fx.data(), *__restrict by = S.fy.data(), *__restrict bz = S.fz.data();
+        double *__restrict cx = S.tx.data(), *__restrict cy = S.ty.data(), *__restrict cz = S.tz.data();
+        double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
+        double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
+#pragma omp simd
+        for (std::size_t a = lo; a < hi; ++a) {
+          fx[a] += bx[a];
+          fy[a] += by[a];
+          fz[a] += bz[a];
+          tx[a] += cx[a];
+          ty[a] += cy[a];
+          tz[a] += cz[a];
+          bx[a] = by[a] = bz[a] = cx[a] = cy[a] = cz[a] = 0.0;
+        }
+      }
     }
   }
   double el = 0;
@@ -694,7 +707,7 @@ void Simulation::rebuild_if_needed() {
   std::vector<std::uint32_t> order;
   if (any_outlet_) remove_outlet_crossings(order);
   const bool removal = !order.empty();
-  if (!removal && !nl_.needs_rebuild(p_)) return;
+  if (!removal && !nl_.needs_rebuild(p_.size(), max_disp2_)) return;
   ScopedTimer tm(timers_, t_neigh_, p_.size());
   if (removal) {
     p_.reorder(order);
@@ -704,7 +717,7 @@ void Simulation::rebuild_if_needed() {
     last_sort_ = step_;
   }
   nl_.build(p_, walls_, order.empty() ? nullptr : &order);
-  ranges_ = nl_.balanced_ranges(nthreads_);
+  ranges_ = nl_.balanced_ranges(nranges_);
 }
 
 void Simulation::step() {
@@ -720,22 +733,46 @@ void Simulation::step() {
     double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
     double *__restrict vx = p_.vx.data(), *__restrict vy = p_.vy.data(), *__restrict vz = p_.vz.data();
     double *__restrict wx = p_.wx.data(), *__restrict wy = p_.wy.data(), *__restrict wz = p_.wz.data();
-    const double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
-    const double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
+    double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
+    double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
     const double *__restrict im = p_.inv_mass.data(), *__restrict ii = p_.inv_inertia.data();
     const double gx = gx_, gy = gy_, gz = gz_, dt = dt_;
-#pragma omp parallel for simd schedule(static) num_threads(nthreads_) if (n0 >= kParallelMinParticles)
-    for (std::size_t a = 0; a < n0; ++a) {
-      vx[a] += h * (fx[a] * im[a] + gx);
-      vy[a] += h * (fy[a] * im[a] + gy);
-      vz[a] += h * (fz[a] * im[a] + gz);
-      wx[a] += h * tx[a] * ii[a];
-      wy[a] += h * ty[a] * ii[a];
-      wz[a] += h * tz[a] * ii[a];
-      x[a] += dt * vx[a];
-      y[a] += dt * vy[a];
-      z[a] += dt * vz[a];
+    // the neighbour list's reference positions: the displacement check rides along
+    // (a list built for another particle count is rebuilt anyway: no displacement then)
+    const bool ref = nl_.reference_size() == n0;
+    static const double kNone = 0.0;
+    const double *__restrict x0 = ref ? nl_.reference_x() : &kNone;
+    const double *__restrict y0 = ref ? nl_.reference_y() : &kNone;
+    const double *__restrict z0 = ref ? nl_.reference_z() : &kNone;
+    const std::size_t r = ref ? 1 : 0;  // stride of the reference columns
+    // thread t integrates the particles of pair range t: they stay in its core's cache
+    double m2 = 0;
+#pragma omp parallel for schedule(static, 1) num_threads(nthreads_) if (n0 >= kParallelMinParticles) reduction(max : m2)
+    for (int t = 0; t < nranges_; ++t) {
+      const std::size_t b = ranges_[static_cast<std::size_t>(t)], e = ranges_[static_cast<std::size_t>(t) + 1];
+#pragma omp simd reduction(max : m2)
+      for (std::size_t a = b; a < e; ++a) {
+        vx[a] += h * (fx[a] * im[a] + gx);
+        vy[a] += h * (fy[a] * im[a] + gy);
+        vz[a] += h * (fz[a] * im[a] + gz);
+        wx[a] += h * tx[a] * ii[a];
+        wy[a] += h * ty[a] * ii[a];
+        wz[a] += h * tz[a] * ii[a];
+        // consumed: clear for the next evaluation
+        fx[a] = 0;
+        fy[a] = 0;
+        fz[a] = 0;
+        tx[a] = 0;
+        ty[a] = 0;
+        tz[a] = 0;
+        x[a] += dt * vx[a];
+        y[a] += dt * vy[a];
+        z[a] += dt * vz[a];
+        const double ex = x[a] - x0[a * r], ey = y[a] - y0[a * r], ez = z[a] - z0[a * r];
+        m2 = std::max(m2, ex * ex + ey * ey + ez * ez);
+      }
     }
+    max_disp2_ = m2;
   }
   rebuild_if_needed();
   compute_forces();
@@ -749,15 +786,19 @@ void Simulation::step() {
     const double *__restrict tx = p_.tx.data(), *__restrict ty = p_.ty.data(), *__restrict tz = p_.tz.data();
     const double *__restrict im = p_.inv_mass.data(), *__restrict ii = p_.inv_inertia.data();
     const double gx = gx_, gy = gy_, gz = gz_;
-#pragma omp parallel for simd schedule(static) reduction(+ : check) num_threads(nthreads_) if (n >= kParallelMinParticles)
-    for (std::size_t a = 0; a < n; ++a) {
-      vx[a] += h * (fx[a] * im[a] + gx);
-      vy[a] += h * (fy[a] * im[a] + gy);
-      vz[a] += h * (fz[a] * im[a] + gz);
-      wx[a] += h * tx[a] * ii[a];
-      wy[a] += h * ty[a] * ii[a];
-      wz[a] += h * tz[a] * ii[a];
-      check += vx[a] + vy[a] + vz[a] + wx[a] + wy[a] + wz[a];
+#pragma omp parallel for schedule(static, 1) reduction(+ : check) num_threads(nthreads_) if (n >= kParallelMinParticles)
+    for (int t = 0; t < nranges_; ++t) {
+      const std::size_t b = ranges_[static_cast<std::size_t>(t)], e = ranges_[static_cast<std::size_t>(t) + 1];
+#pragma omp simd reduction(+ : check)
+      for (std::size_t a = b; a < e; ++a) {
+        vx[a] += h * (fx[a] * im[a] + gx);
+        vy[a] += h * (fy[a] * im[a] + gy);
+        vz[a] += h * (fz[a] * im[a] + gz);
+        wx[a] += h * tx[a] * ii[a];
+        wy[a] += h * ty[a] * ii[a];
+        wz[a] += h * tz[a] * ii[a];
+        check += vx[a] + vy[a] + vz[a] + wx[a] + wy[a] + wz[a];
+      }
     }
   }
   ++step_;

@@ -53,6 +53,15 @@ class NeighbourList {
 
   // True when some particle moved more than skin/2 since the last build.
   bool needs_rebuild(const ParticleStore &p) const;
+  // The same from a largest squared displacement computed elsewhere (the integrator
+  // measures it against reference_x/y/z while it moves the particles).
+  bool needs_rebuild(std::size_t n, double max_disp2) const {
+    return x0_.size() != n || max_disp2 > 0.25 * s_.skin * s_.skin;
+  }
+  const double *reference_x() const { return x0_.data(); }
+  const double *reference_y() const { return y0_.data(); }
+  const double *reference_z() const { return z0_.data(); }
+  std::size_t reference_size() const { return x0_.size(); }
 
   // An ordering of the particles by cell (for re-sorting memory for locality).
   std::vector<std::uint32_t> cell_order(const ParticleStore &p) const;

@@ -79,6 +79,7 @@ class Simulation {
   OutputDir *out_;
   RunOptions opt_;
   int nthreads_ = 1;
+  int nranges_ = 1;  // pair-loop ranges (kRangesPerThread per thread)
   ParticleStore p_;
   NeighbourList nl_;
   std::vector<PlaneWall> walls_, outlets_;
@@ -98,6 +99,7 @@ class Simulation {
   double time_ = 0, dt_ = 0;
   std::uint64_t step_ = 0, last_sort_ = 0, removed_ = 0;
   double work_external_ = 0, elastic_energy_ = 0, wall_seconds_ = 0;
+  double max_disp2_ = 0;  // largest squared displacement since the last neighbour build
   Timers::clock::time_point last_flush_ = Timers::clock::now();
   double gx_ = 0, gy_ = 0, gz_ = 0;
   nlohmann::json dt_report_;
