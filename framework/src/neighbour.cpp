@@ -45,6 +45,21 @@ void NeighbourList::bin(const ParticleStore &p) {
   cell_items_.resize(n);
   std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t k = 0; k < n; ++k) cell_items_[fill[cell_of_[k]]++] = static_cast<std::uint32_t>(k);
+  // copies in cell order for the scan
+  bx_.resize(n);
+  by_.resize(n);
+  bz_.resize(n);
+  br_.resize(n);
+  bid_.resize(n);
+#pragma omp parallel for schedule(static) if (n >= 8192)
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t k = cell_items_[q];
+    bx_[q] = p.x[k];
+    by_[q] = p.y[k];
+    bz_[q] = p.z[k];
+    br_[q] = p.radius[k];
+    bid_[q] = p.id[k];
+  }
 }
 
 std::vector<std::uint32_t> NeighbourList::cell_order(const ParticleStore &p) const {
@@ -111,6 +126,7 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
     auto [b, e] = ranges_n(t);
     auto &cols = tcol[t];
     auto &wcols = twall[t];
+    std::vector<std::uint32_t> buf;
     cols.clear();
     wcols.clear();
     for (std::size_t a = b; a < e; ++a) {
@@ -121,6 +137,10 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
       const double xa = p.x[a], ya = p.y[a], za = p.z[a], ra = p.radius[a];
       const std::uint64_t ida = p.id[a];
       const std::size_t before = cols.size();
+      // the 27 surrounding cells are 9 runs of 3 contiguous cells in cell order
+      std::uint32_t run_b[9], run_e[9];
+      int runs = 0;
+      std::size_t most = 0;
       for (int dz = -1; dz <= 1; ++dz) {
         const int z = cz + dz;
         if (z < 0 || z >= nc_[2]) continue;
@@ -129,18 +149,29 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
           if (y < 0 || y >= nc_[1]) continue;
           const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nc_[0] - 1);
           const std::size_t c0 = (static_cast<std::size_t>(z) * nc_[1] + y) * nc_[0];
-          // cells x0..x1 of this row are contiguous in cell_items_
-          for (std::uint32_t q = cell_start_[c0 + x0]; q < cell_start_[c0 + x1 + 1]; ++q) {
-            const std::uint32_t bidx = cell_items_[q];
-            if (p.id[bidx] <= ida) continue;
-            const double dx = p.x[bidx] - xa, dy2 = p.y[bidx] - ya, dz2 = p.z[bidx] - za;
-            const double cut = ra + p.radius[bidx] + range + skin;
-            if (dx * dx + dy2 * dy2 + dz2 * dz2 < cut * cut) cols.push_back(bidx);
-          }
+          run_b[runs] = cell_start_[c0 + x0];
+          run_e[runs] = cell_start_[c0 + x1 + 1];
+          most += run_e[runs] - run_b[runs];
+          ++runs;
+        }
+      }
+      // Branch-free scan over the binned copies (sequential memory): a partner is kept
+      // when its id is larger (each pair once) and it is within the cutoff; both tests
+      // are coin flips for a branch predictor.
+      if (buf.size() < most) buf.resize(most);
+      std::uint32_t *__restrict out = buf.data();
+      std::size_t k = 0;
+      for (int r = 0; r < runs; ++r) {
+        for (std::uint32_t q = run_b[r]; q < run_e[r]; ++q) {
+          const double dx = bx_[q] - xa, dy2 = by_[q] - ya, dz2 = bz_[q] - za;
+          const double cut = ra + br_[q] + range + skin;
+          out[k] = cell_items_[q];
+          k += (bid_[q] > ida) & (dx * dx + dy2 * dy2 + dz2 * dz2 < cut * cut);
         }
       }
       // partners in index order: better locality in the pair loop
-      std::sort(cols.begin() + static_cast<std::ptrdiff_t>(before), cols.end());
+      std::sort(out, out + k);
+      cols.insert(cols.end(), out, out + k);
       count[a] = static_cast<std::uint32_t>(cols.size() - before);
       const std::size_t wbefore = wcols.size();
       for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -167,19 +198,26 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
   }
   pp_.m_eff.resize(pp_.col.size());
   pp_.r_eff.resize(pp_.col.size());
+  pp_.hist.assign(pp_.col.size() * hs_pp_, 0.0);
+  pw_.hist.assign(pw_.col.size() * hs_pw_, 0.0);
+  const bool carry = have_old && (hs_pp_ || hs_pw_);
+#pragma omp parallel for schedule(static) num_threads(nt)
   for (std::size_t a = 0; a < n; ++a) {
+    // pair constants; a partner of the same size and mass (the common case) needs no
+    // division: m m / (m + m) = m / 2
     const double ma = p.mass[a], ra = p.radius[a];
     for (std::uint32_t q = pp_.row[a]; q < pp_.row[a + 1]; ++q) {
       const std::uint32_t b = pp_.col[q];
-      pp_.m_eff[q] = ma * p.mass[b] / (ma + p.mass[b]);
-      pp_.r_eff[q] = ra * p.radius[b] / (ra + p.radius[b]);
+      const double mb = p.mass[b], rb = p.radius[b];
+      if (mb == ma && rb == ra) {  // a branch, not a select: the divisions are the cost
+        pp_.m_eff[q] = 0.5 * ma;
+        pp_.r_eff[q] = 0.5 * ra;
+      } else {
+        pp_.m_eff[q] = ma * mb / (ma + mb);
+        pp_.r_eff[q] = ra * rb / (ra + rb);
+      }
     }
-  }
-  pp_.hist.assign(pp_.col.size() * hs_pp_, 0.0);
-  pw_.hist.assign(pw_.col.size() * hs_pw_, 0.0);
-  if (have_old && (hs_pp_ || hs_pw_)) {
-#pragma omp parallel for schedule(static) num_threads(nt)
-    for (std::size_t a = 0; a < n; ++a) {
+    if (carry) {
       const std::size_t old_row = old_of_new ? old_of_new[a] : a;
       if (hs_pp_)
         carry_row(old_pp, old_row, old_of_new, &pp_.col[pp_.row[a]], count[a],

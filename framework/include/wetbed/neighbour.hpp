@@ -89,6 +89,8 @@ class NeighbourList {
   int nc_[3] = {1, 1, 1};
   double inv_h_[3] = {0, 0, 0};
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  std::vector<double> bx_, by_, bz_, br_;  // positions and radii in cell order
+  std::vector<std::uint64_t> bid_;        // ids in cell order
   std::uint64_t builds_ = 0;
 };
 
