@@ -33,6 +33,10 @@
 #   RESULTS_DIR   where the tables go (default bench/results)
 #   WETBED        the wetbed executable (default build/bin/wetbed)
 #   PREP_THREADS  threads of the untimed preparation runs (1)
+#   STATE         common (default when the peers run): wetbed times the very states the
+#                 peers time, the LIGGGHTS-prepared data files converted by
+#                 tools/lammps_data_to_scene.py (no pair history in either code at the
+#                 start); own: wetbed's own settled/agitated states (prep_wetbed)
 #   NWARM         the peers' untimed steps before each timed run (500; read by run_peers.sh)
 set -euo pipefail
 
@@ -45,6 +49,7 @@ NREP="${NREP:-3}"
 THREADS="${THREADS:-1 2}"
 AGITATE_STEPS="${AGITATE_STEPS:-15000}"
 PEERS="${PEERS:-auto}"
+STATE="${STATE:-}"
 PEER_DECKS="${PEER_DECKS:-$(cd "$ROOT/.." && pwd)/shared/bench/peers}"
 BENCH_DIR="${BENCH_DIR:-/tmp/wetbed_bench}"
 RESULTS_DIR="${RESULTS_DIR:-$ROOT/bench/results}"
@@ -230,9 +235,28 @@ print("written:", os.path.join(res, "bench.md"), os.path.join(res, "bench.json")
 PY
 }
 
+# The peers' LIGGGHTS-prepared states as wetbed scenes: all three codes time one state.
+prep_common() {
+  local st
+  for st in settled agitated; do
+    "$PY" tools/lammps_data_to_scene.py "$BENCH_DIR/peers/lig_$st.data" "$ROOT/configs/bench/${st}_bed.json" \
+      "$BENCH_DIR/${st}_state.json"
+  done
+}
+
+prep() {
+  [[ -n "$STATE" ]] || { if have_peers; then STATE=common; else STATE=own; fi; }
+  case "$STATE" in
+    common) have_peers || die "STATE=common needs the peers (liggghts, lmp, mpirun)"
+      prep_peers; prep_common ;;
+    own) prep_wetbed; prep_peers ;;
+    *) die "STATE must be common or own, got '$STATE'" ;;
+  esac
+}
+
 case "${1:-all}" in
-  prep) prep_wetbed; prep_peers ;;
+  prep) prep ;;
   time) timed ;;
-  all) prep_wetbed; prep_peers; timed ;;
+  all) prep; timed ;;
   *) die "unknown stage '$1' (prep, time or all)" ;;
 esac

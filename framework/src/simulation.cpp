@@ -633,21 +633,29 @@ void Simulation::compute_forces() {
   }
   if (t_body_ >= 0) {
     ScopedTimer tm(timers_, t_body_, n);
-    double work = 0;
-    for (const BodyForce &bf : scene_.body_forces) {
-      for (std::size_t a = 0; a < n; ++a) {
-        if (p_.x[a] < bf.region.lo[0] || p_.x[a] > bf.region.hi[0] || p_.y[a] < bf.region.lo[1] ||
-            p_.y[a] > bf.region.hi[1] || p_.z[a] < bf.region.lo[2] || p_.z[a] > bf.region.hi[2])
-          continue;
-        const double m = p_.mass[a];
-        p_.fx[a] += m * bf.acceleration[0];
-        p_.fy[a] += m * bf.acceleration[1];
-        p_.fz[a] += m * bf.acceleration[2];
-        work += m * (bf.acceleration[0] * p_.vx[a] + bf.acceleration[1] * p_.vy[a] +
-                     bf.acceleration[2] * p_.vz[a]);
+    // per range, on the thread that owns the range; the work is summed in range order
+    std::vector<double> work(static_cast<std::size_t>(nranges_), 0.0);
+#pragma omp parallel for schedule(static, 1) num_threads(nthreads_) if (n >= kParallelMinParticles)
+    for (int t = 0; t < nranges_; ++t) {
+      const std::size_t b = ranges_[static_cast<std::size_t>(t)], e = ranges_[static_cast<std::size_t>(t) + 1];
+      double w = 0;
+      for (const BodyForce &bf : scene_.body_forces) {
+        const Region &g = bf.region;
+        const double ax = bf.acceleration[0], ay = bf.acceleration[1], az = bf.acceleration[2];
+        for (std::size_t a = b; a < e; ++a) {
+          if (p_.x[a] < g.lo[0] || p_.x[a] > g.hi[0] || p_.y[a] < g.lo[1] || p_.y[a] > g.hi[1] ||
+              p_.z[a] < g.lo[2] || p_.z[a] > g.hi[2])
+            continue;
+          const double m = p_.mass[a];
+          p_.fx[a] += m * ax;
+          p_.fy[a] += m * ay;
+          p_.fz[a] += m * az;
+          w += m * (ax * p_.vx[a] + ay * p_.vy[a] + az * p_.vz[a]);
+        }
       }
+      work[static_cast<std::size_t>(t)] = w;
     }
-    work_external_ += work * dt_;
+    for (double w : work) work_external_ += w * dt_;
   }
 }
 
