@@ -204,8 +204,7 @@ int cmd_run(const Args &a) {
   try {
     Simulation sim(scene, &out, opt);
     spdlog::info("{} particles, {} steps of {} s, {} thread(s)", sim.particles().size(),
-                 static_cast<long long>(std::llround(scene.end / scene.dt)), scene.dt,
-                 opt.threads > 0 ? opt.threads : 0);
+                 static_cast<long long>(std::llround(scene.end / scene.dt)), scene.dt, sim.threads());
     summary = sim.run();
   } catch (const std::exception &e) {
     // publish what the diagnostics wrote so far, but no summary.json: the run is not complete

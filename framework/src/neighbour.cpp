@@ -101,13 +101,11 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
                           const std::vector<std::uint32_t> *order) {
   const std::size_t n = p.size();
   bin(p);
-  PairRows old_pp, old_pw;
-  old_pp.row.swap(pp_.row);
-  old_pp.col.swap(pp_.col);
-  old_pp.hist.swap(pp_.hist);
-  old_pw.row.swap(pw_.row);
-  old_pw.col.swap(pw_.col);
-  old_pw.hist.swap(pw_.hist);
+  // the last list becomes the old one (its history is carried over); the new one reuses
+  // the storage of the list before it
+  std::swap(pp_, old_pp_);
+  std::swap(pw_, old_pw_);
+  PairRows &old_pp = old_pp_, &old_pw = old_pw_;
   const std::uint32_t *old_of_new = order ? order->data() : nullptr;
   // Without a reorder, an old list built for fewer particles is simply absent.
   const bool have_old = !old_pp.row.empty();
@@ -115,8 +113,17 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
   const double skin = s_.skin, range = s_.range;
   // small systems: one thread (waking a team costs more than the build)
   const int nt = n >= 8192 ? omp_get_max_threads() : 1;
-  std::vector<std::vector<std::uint32_t>> tcol(nt), twall(nt);
-  std::vector<std::uint32_t> count(n), wcount(n);
+  // per-thread output kept across builds: no regrowth of the partner lists each time
+  if (tcol_.size() < static_cast<std::size_t>(nt)) {
+    tcol_.resize(static_cast<std::size_t>(nt));
+    twall_.resize(static_cast<std::size_t>(nt));
+    tbuf_.resize(static_cast<std::size_t>(nt));
+  }
+  auto &tcol = tcol_;
+  auto &twall = twall_;
+  std::vector<std::uint32_t> &count = count_, &wcount = wcount_;
+  count.resize(n);
+  wcount.resize(n);
   const auto ranges_n = [&](int t) {
     return std::pair<std::size_t, std::size_t>{n * t / nt, n * (t + 1) / nt};
   };
@@ -124,9 +131,11 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
   {
     const int t = omp_get_thread_num();
     auto [b, e] = ranges_n(t);
-    auto &cols = tcol[t];
-    auto &wcols = twall[t];
-    std::vector<std::uint32_t> buf;
+    // moved into locals: the vector headers of neighbouring threads share a cache line,
+    // and updating them in place on every row ping-pongs that line between cores
+    std::vector<std::uint32_t> cols = std::move(tcol[static_cast<std::size_t>(t)]);
+    std::vector<std::uint32_t> wcols = std::move(twall[static_cast<std::size_t>(t)]);
+    std::vector<std::uint32_t> buf = std::move(tbuf_[static_cast<std::size_t>(t)]);
     cols.clear();
     wcols.clear();
     for (std::size_t a = b; a < e; ++a) {
@@ -181,6 +190,9 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
       }
       wcount[a] = static_cast<std::uint32_t>(wcols.size() - wbefore);
     }
+    tcol[static_cast<std::size_t>(t)] = std::move(cols);
+    twall[static_cast<std::size_t>(t)] = std::move(wcols);
+    tbuf_[static_cast<std::size_t>(t)] = std::move(buf);
   }
   // concatenate in thread order: deterministic
   pp_.row.assign(n + 1, 0);
@@ -193,8 +205,10 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
   pw_.col.resize(pw_.row[n]);
   for (int t = 0; t < nt; ++t) {
     const std::size_t first = ranges_n(t).first;
-    std::copy(tcol[t].begin(), tcol[t].end(), pp_.col.begin() + pp_.row[first]);
-    std::copy(twall[t].begin(), twall[t].end(), pw_.col.begin() + pw_.row[first]);
+    std::copy(tcol[static_cast<std::size_t>(t)].begin(), tcol[static_cast<std::size_t>(t)].end(),
+              pp_.col.begin() + pp_.row[first]);
+    std::copy(twall[static_cast<std::size_t>(t)].begin(), twall[static_cast<std::size_t>(t)].end(),
+              pw_.col.begin() + pw_.row[first]);
   }
   pp_.m_eff.resize(pp_.col.size());
   pp_.r_eff.resize(pp_.col.size());

@@ -84,6 +84,7 @@ class NeighbourList {
   NeighbourSettings s_;
   std::size_t hs_pp_ = 0, hs_pw_ = 0;
   PairRows pp_, pw_;
+  PairRows old_pp_, old_pw_;  // the previous lists during a build, then spare storage
   std::vector<double> x0_, y0_, z0_;
   // cell grid
   int nc_[3] = {1, 1, 1};
@@ -91,6 +92,9 @@ class NeighbourList {
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
   std::vector<double> bx_, by_, bz_, br_;  // positions and radii in cell order
   std::vector<std::uint64_t> bid_;        // ids in cell order
+  // per-thread scratch of the build, kept so that it is not regrown every build
+  std::vector<std::vector<std::uint32_t>> tcol_, twall_, tbuf_;
+  std::vector<std::uint32_t> count_, wcount_;
   std::uint64_t builds_ = 0;
 };
 

@@ -55,6 +55,7 @@ class Simulation {
 
   const ParticleStore &particles() const { return p_; }
   double time() const { return time_; }
+  int threads() const { return nthreads_; }
   std::uint64_t steps() const { return step_; }
   const Timers &timers() const { return timers_; }
   const NeighbourList &neighbours() const { return nl_; }
