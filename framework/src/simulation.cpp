@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <exception>
 #include <cmath>
+#include <exception>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -28,12 +28,13 @@ double seconds_since(Timers::clock::time_point t0) {
 }
 }  // namespace
 
-// Per-thread batch buffers, force accumulators and stage timings.
+// Per-range batch buffers, force accumulators and stage timings (one range per thread).
 struct Simulation::ThreadScratch {
   std::vector<std::uint32_t> i, j, slot;
   std::vector<double> gap, nx, ny, nz, vn, vtx, vty, vtz, wrx, wry, wrz, rad_i, rad_j, r_eff,
       m_eff, hist, fn, ftx, fty, ftz, tqx, tqy, tqz, e_el;
-  // force accumulators of threads other than 0 (thread 0 writes the particles directly)
+  // this range's force and torque accumulators (unused with a single range, which
+  // writes the particles directly); summed into the particles by the owner threads
   std::vector<double> fx, fy, fz, tx, ty, tz;
   std::size_t touched_lo = 0, touched_hi = 0;  // window of particle indices written
   std::vector<double> stage_seconds;
@@ -347,7 +348,7 @@ void Simulation::pair_pass_t(bool diagnose) {
           S.stage_calls[s] += 1;
           if (rc != 0) {
             throw PluginError(st.name + " model " + st.instance->label() + " reported an error at step " +
-                              std::to_string(step_) + ": " + err.message);
+                              std::to_string(eval_step_) + ": " + err.message);
           }
           if (diagnose) check_batch_finite(S, k, st, walls);
         }
@@ -542,7 +543,8 @@ void Simulation::check_batch_finite(const ThreadScratch &S, std::size_t k, const
     const double v = S.fn[q] + S.ftx[q] + S.fty[q] + S.ftz[q] + S.tqx[q] + S.tqy[q] + S.tqz[q];
     if (std::isfinite(v)) continue;
     std::ostringstream m;
-    m << "non-finite force at step " << step_ << " (t = " << time_ << " s) in stage " << st.name
+    m << "non-finite force at step " << eval_step_ << " (t = " << static_cast<double>(eval_step_) * dt_
+      << " s) in stage " << st.name
       << " (" << st.instance->label() << ") on the pair particle id " << p_.id[S.i[q]] << " - "
       << (walls ? "wall '" + wall_names_[S.j[q]] + "'" : "particle id " + std::to_string(p_.id[S.j[q]]))
       << ": gap = " << S.gap[q] << " m, vn = " << S.vn[q] << " m/s, fn = " << S.fn[q] << " N, ft = ("
@@ -683,7 +685,8 @@ void Simulation::diagnose_non_finite() {
     for (double q : v) {
       if (!std::isfinite(q)) {
         std::ostringstream m;
-        m << "non-finite state at step " << step_ << " (t = " << time_ << " s) in stage integrate: particle id "
+        m << "non-finite state at step " << eval_step_ << " (t = " << static_cast<double>(eval_step_) * dt_
+          << " s) in stage integrate: particle id "
           << p_.id[a] << " at (" << p_.x[a] << ", " << p_.y[a] << ", " << p_.z[a] << ") m, velocity ("
           << p_.vx[a] << ", " << p_.vy[a] << ", " << p_.vz[a] << ") m/s, force (" << p_.fx[a] << ", "
           << p_.fy[a] << ", " << p_.fz[a] << ") N";
@@ -691,7 +694,7 @@ void Simulation::diagnose_non_finite() {
       }
     }
   }
-  throw NonFiniteError("non-finite values at step " + std::to_string(step_) + " but no stage reproduced them");
+  throw NonFiniteError("non-finite values at step " + std::to_string(eval_step_) + " but no stage reproduced them");
 }
 
 void Simulation::remove_outlet_crossings(std::vector<std::uint32_t> &order) {
@@ -729,6 +732,7 @@ void Simulation::rebuild_if_needed() {
 }
 
 void Simulation::step() {
+  eval_step_ = step_ + 1;  // the step being computed, as counted in summary.json "steps"
   const std::size_t n0 = p_.size();
   const double h = 0.5 * dt_;
   // analysis due at the end of this step? then collect what its view needs
@@ -784,6 +788,9 @@ void Simulation::step() {
   }
   rebuild_if_needed();
   compute_forces();
+  // before the kick uses them: a diagnosis then re-runs the stages on the very inputs
+  // that produced the bad value
+  check_finite();
   const std::size_t n = p_.size();
   double check = 0;
   {

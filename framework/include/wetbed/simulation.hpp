@@ -99,6 +99,7 @@ class Simulation {
   int t_neigh_ = -1, t_pairs_ = -1, t_integrate_ = -1, t_body_ = -1;
   double time_ = 0, dt_ = 0;
   std::uint64_t step_ = 0, last_sort_ = 0, removed_ = 0;
+  std::uint64_t eval_step_ = 0;  // step whose forces are being evaluated (0: the initial ones)
   double work_external_ = 0, elastic_energy_ = 0, wall_seconds_ = 0;
   double max_disp2_ = 0;  // largest squared displacement since the last neighbour build
   Timers::clock::time_point last_flush_ = Timers::clock::now();
