@@ -62,11 +62,9 @@ void NeighbourList::bin(const ParticleStore &p) {
   }
 }
 
-std::vector<std::uint32_t> NeighbourList::cell_order(const ParticleStore &p) const {
-  // cell_items_ is already a stable counting sort by cell of the last binning; rebin to
-  // use current positions.
-  auto self = const_cast<NeighbourList *>(this);
-  self->bin(p);
+std::vector<std::uint32_t> NeighbourList::cell_order(const ParticleStore &p) {
+  // binning is a stable counting sort by cell of the current positions
+  bin(p);
   return cell_items_;
 }
 

@@ -697,7 +697,8 @@ void Simulation::diagnose_non_finite() {
   throw NonFiniteError("non-finite values at step " + std::to_string(eval_step_) + " but no stage reproduced them");
 }
 
-void Simulation::remove_outlet_crossings(std::vector<std::uint32_t> &order) {
+// Fills `order` with the particles that stay; returns whether any crossed an outlet.
+bool Simulation::remove_outlet_crossings(std::vector<std::uint32_t> &order) {
   const std::size_t n = p_.size();
   order.clear();
   std::size_t gone = 0;
@@ -710,14 +711,13 @@ void Simulation::remove_outlet_crossings(std::vector<std::uint32_t> &order) {
     else
       order.push_back(static_cast<std::uint32_t>(a));
   }
-  if (gone == 0) order.clear();
   removed_ += gone;
+  return gone > 0;
 }
 
 void Simulation::rebuild_if_needed() {
   std::vector<std::uint32_t> order;
-  if (any_outlet_) remove_outlet_crossings(order);
-  const bool removal = !order.empty();
+  const bool removal = any_outlet_ && remove_outlet_crossings(order);
   if (!removal && !nl_.needs_rebuild(p_.size(), max_disp2_)) return;
   ScopedTimer tm(timers_, t_neigh_, p_.size());
   if (removal) {

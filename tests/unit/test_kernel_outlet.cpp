@@ -81,3 +81,20 @@ TEST(KernelOutlet, RemovesCrossingParticlesAndCountsThem) {
 }
 
 }  // namespace
+
+// Every particle leaving is a removal like any other (the run goes on with none left).
+TEST(KernelOutlet, AllParticlesLeave) {
+  json s = outlet_scene();
+  s["particles"][0]["positions"] = json::array({{0.0, 0.0, 0.003}, {0.004, 0.0, 0.003}});
+  s["particles"][0]["velocities"] = json::array({{0, 0, -1.0}, {0, 0, -1.0}});
+  s["effects"]["analysis"] = json::array();
+  const auto dir = wbtest::fresh_dir("outlet_all_scene");
+  std::filesystem::create_directories(dir);
+  const auto scene = dir / "outlet_all.json";
+  std::ofstream(scene) << s.dump(2);
+  const auto r = wbtest::run_scene(scene.string(), "outlet_all_run", {});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto sum = wbtest::read_json(r.dir / "summary.json");
+  EXPECT_EQ(sum.at("particles_removed").get<int>(), 2);
+  EXPECT_EQ(sum.at("particles").get<int>(), 0);
+}

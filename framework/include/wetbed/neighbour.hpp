@@ -64,7 +64,7 @@ class NeighbourList {
   std::size_t reference_size() const { return x0_.size(); }
 
   // An ordering of the particles by cell (for re-sorting memory for locality).
-  std::vector<std::uint32_t> cell_order(const ParticleStore &p) const;
+  std::vector<std::uint32_t> cell_order(const ParticleStore &p);
 
   const PairRows &particle_pairs() const { return pp_; }
   const PairRows &wall_pairs() const { return pw_; }

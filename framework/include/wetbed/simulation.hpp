@@ -12,7 +12,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -71,7 +70,7 @@ class Simulation {
   void check_batch_finite(const ThreadScratch &S, std::size_t k, const PairStage &st, bool walls) const;
   void diagnose_non_finite();
   void run_analysis(bool final_call);
-  void remove_outlet_crossings(std::vector<std::uint32_t> &order);
+  bool remove_outlet_crossings(std::vector<std::uint32_t> &order);
   void rebuild_if_needed();
   wb_state_view make_view(bool final_call);
   void check_time_step();
@@ -80,14 +79,13 @@ class Simulation {
   OutputDir *out_;
   RunOptions opt_;
   int nthreads_ = 1;
-  int nranges_ = 1;  // pair-loop ranges (kRangesPerThread per thread)
+  int nranges_ = 1;  // particle ranges of the pair loop and integrator: one per thread
   ParticleStore p_;
   NeighbourList nl_;
   std::vector<PlaneWall> walls_, outlets_;
   std::vector<std::string> wall_names_;
   std::vector<wb_wall_view> wall_views_;
   std::vector<double> wall_friction_;  // NaN = model's value
-  std::vector<std::uint8_t> wall_outlet_;
   bool any_outlet_ = false;
   std::vector<PairStage> stages_;
   std::vector<AnalysisStage> analysis_;
