@@ -260,17 +260,25 @@ bool NeighbourList::needs_rebuild(const ParticleStore &p) const {
   return m > lim;
 }
 
-std::vector<std::size_t> NeighbourList::balanced_ranges(int parts) const {
+std::vector<std::size_t> NeighbourList::balanced_ranges(int parts,
+                                                        const std::vector<std::uint32_t> *active) const {
   const std::size_t n = pp_.row.empty() ? 0 : pp_.row.size() - 1;
   std::vector<std::size_t> b(static_cast<std::size_t>(parts) + 1, n);
   b[0] = 0;
-  if (n == 0) return b;
-  // weight: pairs + walls + a constant per particle
-  const double total = static_cast<double>(pp_.row[n] + pw_.row[n] + 2 * n);
+  if (n == 0 || parts == 1) return b;
+  // cost of a row: its candidate pairs and walls, a constant for the particle, and (when
+  // known from the last pass) its pairs in range, which cost the stages and the gather
+  // an order of magnitude more than a rejected candidate
+  const bool use_active = active && active->size() == n;
+  std::vector<double> cum(n + 1, 0.0);
+  for (std::size_t a = 0; a < n; ++a)
+    cum[a + 1] = cum[a] + static_cast<double>(pp_.row[a + 1] - pp_.row[a]) +
+                 static_cast<double>(pw_.row[a + 1] - pw_.row[a]) + 2.0 +
+                 (use_active ? kActiveWeight * static_cast<double>((*active)[a]) : 0.0);
   std::size_t a = 0;
   for (int t = 1; t < parts; ++t) {
-    const double target = total * t / parts;
-    while (a < n && static_cast<double>(pp_.row[a] + pw_.row[a] + 2 * a) < target) ++a;
+    const double target = cum[n] * t / parts;
+    while (a < n && cum[a] < target) ++a;
     b[static_cast<std::size_t>(t)] = a;
   }
   return b;

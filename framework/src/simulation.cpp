@@ -492,9 +492,11 @@ void Simulation::pair_pass_t(bool diagnose) {
       };
 
       std::size_t k = 0;
+      std::uint32_t *__restrict row_active = walls ? nullptr : row_active_.data();
       for (std::size_t a = rb; a < re; ++a) {
         const double xa = x[a], ya = y[a], za = z[a], ra = rad[a];
         const std::uint32_t qe = rowp[a + 1];
+        std::uint32_t in_range = 0;  // for the load balance of the next rebuild
         for (std::uint32_t q = rowp[a]; q < qe; ++q) {
           const std::uint32_t c = col[q];
           bool in;
@@ -510,11 +512,13 @@ void Simulation::pair_pass_t(bool diagnose) {
           bslot[k] = q;
           if (stride) scale_slots(lhist + static_cast<std::size_t>(q) * stride, stride, in ? 1.0 : 0.0);
           k += in ? 1 : 0;
+          in_range += in ? 1 : 0;
           if (k == kBatch) {
             gather(k);
             k = 0;
           }
         }
+        if constexpr (!walls) row_active[a] = in_range;
       }
       gather(k);
       S.touched_lo = std::min(S.touched_lo, lo);
@@ -557,6 +561,7 @@ void Simulation::check_batch_finite(const ThreadScratch &S, std::size_t k, const
 // as it consumes them).
 void Simulation::compute_forces() {
   const std::size_t n = p_.size();
+  row_active_.resize(n);
   for (std::size_t t = 0; t < scratch_.size() && nranges_ > 1; ++t) {
     ThreadScratch &S = *scratch_[t];
     // buffers are kept zero outside the window of the last pass (cleared after the
@@ -728,7 +733,12 @@ void Simulation::rebuild_if_needed() {
     last_sort_ = step_;
   }
   nl_.build(p_, walls_, order.empty() ? nullptr : &order);
-  ranges_ = nl_.balanced_ranges(nranges_);
+  if (!order.empty()) {  // the pairs-in-range counts follow their particles
+    std::vector<std::uint32_t> moved(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) moved[k] = row_active_[order[k]];
+    row_active_.swap(moved);
+  }
+  ranges_ = nl_.balanced_ranges(nranges_, &row_active_);
 }
 
 void Simulation::step() {

@@ -75,9 +75,12 @@ class NeighbourList {
   std::uint64_t builds() const { return builds_; }
   const NeighbourSettings &settings() const { return s_; }
 
-  // Splits rows [0, n) into `parts` contiguous ranges of about equal pair counts
-  // (for static, deterministic thread partitions). Returns parts+1 boundaries.
-  std::vector<std::size_t> balanced_ranges(int parts) const;
+  // Splits rows [0, n) into `parts` contiguous ranges of about equal cost (for static,
+  // deterministic thread partitions): candidate pairs, walls and, when given (one count
+  // per row, from the last pair pass), the pairs in range. Returns parts+1 boundaries.
+  std::vector<std::size_t> balanced_ranges(int parts,
+                                           const std::vector<std::uint32_t> *active = nullptr) const;
+  static constexpr double kActiveWeight = 8.0;  // cost of a pair in range / a candidate
 
  private:
   void bin(const ParticleStore &p);

@@ -93,6 +93,7 @@ class Simulation {
   bool need_roll_ = false;
   std::vector<std::unique_ptr<ThreadScratch>> scratch_;
   std::vector<std::size_t> ranges_;
+  std::vector<std::uint32_t> row_active_;  // pairs in range per row, last pass (load balance)
   Timers timers_;
   int t_neigh_ = -1, t_pairs_ = -1, t_integrate_ = -1, t_body_ = -1;
   double time_ = 0, dt_ = 0;
