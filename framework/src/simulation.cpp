@@ -21,6 +21,8 @@ constexpr std::size_t kBatch = 1024;  // pairs per plugin call
 // below these sizes a loop runs on one thread: waking a team costs more than it saves
 constexpr std::size_t kParallelMinPairs = 2048;
 constexpr std::size_t kParallelMinParticles = 8192;
+// steps between re-balancing the thread ranges by their pairs in range (also at rebuilds)
+constexpr std::uint64_t kRebalanceEvery = 500;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double seconds_since(Timers::clock::time_point t0) {
@@ -797,6 +799,9 @@ void Simulation::step() {
     max_disp2_ = m2;
   }
   rebuild_if_needed();
+  // a bed that never rebuilds (settled) still gets ranges balanced by its pairs in range
+  if (nranges_ > 1 && step_ % kRebalanceEvery == 1)
+    ranges_ = nl_.balanced_ranges(nranges_, &row_active_);
   compute_forces();
   // before the kick uses them: a diagnosis then re-runs the stages on the very inputs
   // that produced the bad value
