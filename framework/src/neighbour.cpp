@@ -245,21 +245,6 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
   ++builds_;
 }
 
-bool NeighbourList::needs_rebuild(const ParticleStore &p) const {
-  const std::size_t n = p.size();
-  if (x0_.size() != n) return true;
-  const double lim = 0.25 * s_.skin * s_.skin;  // (skin/2)^2
-  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
-  const double *__restrict x0 = x0_.data(), *__restrict y0 = y0_.data(), *__restrict z0 = z0_.data();
-  double m = 0;
-#pragma omp simd reduction(max : m)
-  for (std::size_t k = 0; k < n; ++k) {
-    const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];
-    m = std::max(m, dx * dx + dy * dy + dz * dz);
-  }
-  return m > lim;
-}
-
 std::vector<std::size_t> NeighbourList::balanced_ranges(int parts,
                                                         const std::vector<std::uint32_t> *active) const {
   const std::size_t n = pp_.row.empty() ? 0 : pp_.row.size() - 1;

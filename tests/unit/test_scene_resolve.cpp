@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "run_helpers.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,15 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const PluginRegistry &registry() {
-  static PluginRegistry r;
-  static const bool loaded = [] {
-    r.load_directories({WETBED_TEST_PLUGIN_DIR});
-    return true;
-  }();
-  (void)loaded;
-  return r;
-}
+// the build's plugins, loaded once (tests/common/run_helpers.hpp)
+using wbtest::registry;
 
 json base_scene() {
   return json::parse(R"({

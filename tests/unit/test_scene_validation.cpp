@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "run_helpers.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -16,16 +18,8 @@ using namespace wetbed;
 
 namespace {
 
-// The real plugins of this build, loaded once.
-const PluginRegistry &registry() {
-  static PluginRegistry r;
-  static const bool loaded = [] {
-    r.load_directories({WETBED_TEST_PLUGIN_DIR});
-    return true;
-  }();
-  (void)loaded;
-  return r;
-}
+// the build's plugins, loaded once (tests/common/run_helpers.hpp)
+using wbtest::registry;
 
 // A small valid scene; each test breaks one thing.
 json base_scene() {

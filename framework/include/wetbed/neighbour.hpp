@@ -51,10 +51,9 @@ class NeighbourList {
   void build(const ParticleStore &p, const std::vector<PlaneWall> &walls,
              const std::vector<std::uint32_t> *order);
 
-  // True when some particle moved more than skin/2 since the last build.
-  bool needs_rebuild(const ParticleStore &p) const;
-  // The same from a largest squared displacement computed elsewhere (the integrator
-  // measures it against reference_x/y/z while it moves the particles).
+  // True when some particle moved more than skin/2 since the last build, from the
+  // largest squared displacement (the integrator measures it against reference_x/y/z
+  // while it moves the particles), or when the particle count changed.
   bool needs_rebuild(std::size_t n, double max_disp2) const {
     return x0_.size() != n || max_disp2 > 0.25 * s_.skin * s_.skin;
   }
