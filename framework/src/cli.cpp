@@ -34,7 +34,7 @@ usage:
   wetbed run SCENE [--out DIR] [--set PATH=VALUE ...] [--threads N] [--overwrite] [--quiet]
   wetbed run --resume DIR [--threads N] [--allow-changed-diagnostics] [--quiet]
   wetbed check SCENE [--set PATH=VALUE ...] [--print]
-  wetbed study STUDY [--out DIR] [--set PATH=VALUE ...] [--jobs N] [--threads N] [--overwrite] [--print]
+  wetbed study STUDY [--out DIR] [--set PATH=VALUE ...] [--jobs N] [--threads N] [--only NAME,...] [--overwrite] [--print]
   wetbed plugins [--json] [--path DIR ...]
   wetbed describe MODEL [--json]
   wetbed eval KIND MODEL --set KEY=VALUE ... [--sweep KEY=START:STOP:N ...]
@@ -47,6 +47,7 @@ usage:
   --threads N        OpenMP threads (default: all cores); results are deterministic per N
   --overwrite        allow writing into a folder that holds an earlier run
   --jobs N           study: variants run at once (default 1; threads per run = cores / N)
+  --only NAME,...    study: run only these variants (repeatable; the others are not run)
   --print            check: the resolved scene; study: the expanded variants, nothing run
   --resume DIR       continue the run in DIR from its newest valid checkpoint (the scene,
                      plugins and thread count come from the checkpoint)
@@ -62,6 +63,7 @@ struct Args {
   std::vector<std::string> positional;
   std::vector<std::string> sets;
   std::vector<std::string> paths;
+  std::vector<std::string> only;
   std::string out, resume;
   int threads = 0, jobs = 0;
   bool json = false, overwrite = false, quiet = false, print = false;
@@ -83,6 +85,14 @@ Args parse_args(int argc, char **argv) {
     else if (s.rfind("--set=", 0) == 0) a.sets.push_back(s.substr(6));
     else if (s == "--out") a.out = value(k, s);
     else if (s == "--path") a.paths.push_back(value(k, s));
+    else if (s == "--only") {
+      std::string list = value(k, s);  // NAME or NAME,NAME,...
+      for (std::size_t at = 0; at <= list.size();) {
+        const auto comma = std::min(list.find(',', at), list.size());
+        if (comma > at) a.only.push_back(list.substr(at, comma - at));
+        at = comma + 1;
+      }
+    }
     else if (s == "--resume") a.resume = value(k, s);
     else if (s == "--allow-changed-diagnostics") a.allow_changed_diagnostics = true;
     else if (s == "--threads" || s == "--jobs") {
@@ -269,6 +279,7 @@ int cmd_study(const Args &a) {
   opt.overwrite = a.overwrite;
   opt.print = a.print;
   opt.quiet = a.quiet;
+  opt.only = a.only;
   return run_study(a.positional[0], opt);
 }
 

@@ -127,10 +127,13 @@ bool apply_one(json &root, const std::vector<Step> &steps, const json &value,
     if (node->is_array() && s.digits) {
       const std::size_t idx = std::stoul(s.key);
       const std::string next = detail::path_index(at, idx);
+      if (idx == node->size()) node->push_back(nullptr);  // one past the end appends
       if (idx >= node->size()) {
         issues.push_back({next, value_text,
                           "--set: index " + s.key + " is past the end of " + at + " (" +
-                              std::to_string(node->size()) + " elements)"});
+                              std::to_string(node->size()) +
+                              " elements; index " + std::to_string(node->size()) +
+                              " appends)"});
         return false;
       }
       node = &(*node)[idx];

@@ -202,6 +202,31 @@ std::string name_problem(const std::string &name) {
 }
 
 // ---- reading the study file ----------------------------------------------------------------
+// "a[9]" < "a[10]": runs of digits compare by value, everything else by character.
+bool natural_less(const std::string &a, const std::string &b) {
+  std::size_t i = 0, j = 0;
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  while (i < a.size() && j < b.size()) {
+    if (digit(a[i]) && digit(b[j])) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && digit(a[ie])) ++ie;
+      while (je < b.size() && digit(b[je])) ++je;
+      const auto na = a.substr(i, ie - i), nb = b.substr(j, je - j);
+      const auto ta = na.substr(std::min(na.find_first_not_of('0'), na.size()));
+      const auto tb = nb.substr(std::min(nb.find_first_not_of('0'), nb.size()));
+      if (ta.size() != tb.size()) return ta.size() < tb.size();
+      if (ta != tb) return ta < tb;
+      i = ie;
+      j = je;
+      continue;
+    }
+    if (a[i] != b[j]) return a[i] < b[j];
+    ++i;
+    ++j;
+  }
+  return a.size() - i < b.size() - j;
+}
+
 class StudyReader {
  public:
   explicit StudyReader(std::vector<Issue> &issues) : c_(issues) {}
@@ -212,10 +237,14 @@ class StudyReader {
     if (const json *s = o.get("set")) {
       const std::string at = o.at("set");
       if (s->is_object()) {
-        // nlohmann keeps keys sorted: a parent path is applied before its children
-        for (auto it = s->begin(); it != s->end(); ++it) {
-          if (it.key().empty()) c_.error(path_key(at, "\"\""), &it.value(), "empty scene path");
-          else ov.set.push_back(it.key() + "=" + it.value().dump());
+        // Applied in natural order (digit runs compared as numbers): a parent path before
+        // its children, and "a[9]" before "a[10]", so appends by index work in order.
+        std::vector<std::string> keys;
+        for (auto it = s->begin(); it != s->end(); ++it) keys.push_back(it.key());
+        std::sort(keys.begin(), keys.end(), natural_less);
+        for (const auto &key : keys) {
+          if (key.empty()) c_.error(path_key(at, "\"\""), &s->at(key), "empty scene path");
+          else ov.set.push_back(key + "=" + s->at(key).dump());
         }
       } else if (s->is_array()) {
         for (std::size_t k = 0; k < s->size(); ++k) {
@@ -905,6 +934,26 @@ int run_study(const std::string &study_file, const StudyOptions &opt) {
   const std::optional<std::int64_t> file_threads = c.integer(root, "threads", Bound{1, 4096});
   if (!issues.empty()) throw InputError(std::move(issues));
 
+  // ---- --only: a subset of the variants (the others are not built, validated or run) ----
+  if (!opt.only.empty()) {
+    for (const auto &n : opt.only)
+      if (std::find(names.begin(), names.end(), n) == names.end())
+        issues.push_back({"", n, "--only: no variant is named '" + n + "'" + detail::suggestion(n, names) +
+                                     " Variants: " + detail::join(names)});
+    if (!issues.empty()) throw InputError(std::move(issues));
+    const std::string ref_name = ref ? ref->name : "", def_name = def ? def->name : "";
+    std::erase_if(vs, [&](const Variant &v) {
+      return std::find(opt.only.begin(), opt.only.end(), v.name) == opt.only.end();
+    });
+    ref = def = nullptr;
+    for (const Variant &v : vs) {
+      if (v.name == ref_name) ref = &v;
+      if (v.name == def_name) def = &v;
+    }
+    if (!ref_name.empty() && !ref)
+      spdlog::warn("--only leaves out the reference variant '{}': the table has no errors", ref_name);
+  }
+
   // ---- every variant's scene, validated before anything runs ----
   PluginRegistry reg;
   {
@@ -980,6 +1029,7 @@ int run_study(const std::string &study_file, const StudyOptions &opt) {
   for (const auto &s : opt.sets) info.command += " --set " + s;
   if (!opt.out.empty()) info.command += " --out " + opt.out;
   info.command += " --jobs " + std::to_string(jobs) + " --threads " + std::to_string(threads);
+  if (!opt.only.empty()) info.command += " --only " + detail::join(opt.only, ",");
   if (!opt.quiet)
     std::printf("study %s: %zu variant(s), %d at once, %d thread(s) each -> %s\n", study_file.c_str(), vs.size(),
                 jobs, threads, out.string().c_str());

@@ -16,6 +16,7 @@ struct StudyOptions {
   int jobs = 0;                   // variants run at once (0: the study file's, else 1)
   int threads = 0;                // threads per run (0: the study file's, else cores / jobs)
   bool overwrite = false;         // replace earlier runs in the variant folders
+  std::vector<std::string> only;  // run only these variants (empty: all)
   bool print = false;             // print the expanded variants and stop
   bool quiet = false;
 };

@@ -191,6 +191,35 @@ TEST(Study, ProductAndSweepExpandToNamedVariants) {
   EXPECT_EQ(r.output.find("dt-1e-06"), std::string::npos) << "dt = 1e-6 is the base scene's step\n" << r.output;
 }
 
+// A variant's "set" object is applied in natural order, so "analysis[9]" comes before
+// "analysis[10]" and both append (nlohmann's sorted keys would put [10] first: past the end).
+TEST(Study, SetObjectAppendsByIndexInNaturalOrder) {
+  json j = base_study();
+  json set = json::object();
+  for (int k = 2; k <= 10; ++k)  // the scene has 2 diagnostics: [2] ... [10] append
+    set["effects.analysis[" + std::to_string(k) + "]"] = {
+        {"model", "energy"}, {"every", 1e-5}, {"file", "energy_" + std::to_string(k) + ".csv"}};
+  j["variants"][0]["set"] = set;
+  const auto r = wbtest::run_wetbed({"study", write_study("study_append", j).string(), "--print"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 variant(s)"), std::string::npos) << r.output;
+  const auto p9 = r.output.find("effects.analysis[9]="), p10 = r.output.find("effects.analysis[10]=");
+  ASSERT_NE(p9, std::string::npos) << r.output;
+  ASSERT_NE(p10, std::string::npos) << r.output;
+  EXPECT_LT(p9, p10) << r.output;
+}
+
+TEST(Study, OnlyRunsTheNamedVariantsAndNamesUnknownOnes) {
+  const json j = base_study();
+  auto r = wbtest::run_wetbed({"study", write_study("study_only", j).string(), "--print", "--only", "e09"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 variant(s)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("e05 "), std::string::npos) << r.output;
+  r = wbtest::run_wetbed({"study", write_study("study_only_bad", j).string(), "--print", "--only", "e05,e9"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no variant is named 'e9'"), std::string::npos) << r.output;
+}
+
 TEST(Study, EveryProblemIsReportedWithItsPathBeforeAnythingRuns) {
   json j = base_study();
   j["varients"] = json::array();                                              // typo of a study key

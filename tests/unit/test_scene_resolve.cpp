@@ -330,17 +330,33 @@ TEST(SceneOverrides, NestedPathsAndIndices) {
   EXPECT_EQ(s.skin, 1e-4);
 }
 
+// An index one past the end appends, so a study variant can add a diagnostic to the
+// base scene's list without repeating the list.
+TEST(SceneOverrides, IndexOnePastTheEndAppends) {
+  json j = base_scene();
+  const std::size_t n = j["particles"].size();
+  std::vector<Issue> issues;
+  apply_overrides(j,
+                  {"particles[" + std::to_string(n) + "]={\"material\": \"glass\", \"count\": 2}",
+                   "particles[" + std::to_string(n + 1) + "].count=5"},
+                  issues);
+  ASSERT_TRUE(issues.empty()) << dump(issues);
+  ASSERT_EQ(j["particles"].size(), n + 2);
+  EXPECT_EQ(j["particles"][n]["count"], 2);
+  EXPECT_EQ(j["particles"][n + 1], json({{"count", 5}}));  // appended, then filled
+}
+
 TEST(SceneOverrides, BadPathsAreIssues) {
   const json original = base_scene();
   json j = original;
   std::vector<Issue> issues;
   apply_overrides(j,
-                  {"particles[3].count=1", "time.dt.x=1", "time[0]=1", "time.end", "a..b=1",
+                  {"particles[4].count=1", "time.dt.x=1", "time[0]=1", "time.end", "a..b=1",
                    "materials.glass.density[=1", "new.deep.key[0]=1"},
                   issues);
   ASSERT_EQ(issues.size(), 7u) << dump(issues);
-  EXPECT_EQ(issues[0].path, "particles[3]");
-  EXPECT_TRUE(issues[0].message.find("past the end of particles (3 elements)") != std::string::npos)
+  EXPECT_EQ(issues[0].path, "particles[4]");
+  EXPECT_TRUE(issues[0].message.find("past the end of particles (3 elements; index 3 appends)") != std::string::npos)
       << issues[0].str();
   EXPECT_EQ(issues[1].path, "time.dt.x");
   EXPECT_TRUE(issues[1].message.find("time.dt: it is a number, not an object") != std::string::npos)
