@@ -6,3 +6,5 @@ if(TARGET wbt_nan_after)  # a variant that turns non-finite must not stop the ot
   add_dependencies(test_study wbt_nan_after)
 endif()
 wetbed_add_test(test_study_dem_knobs SOURCES test_study_dem_knobs.cpp LABELS long)
+# tools/tang2017_compare.py (docs/results/tang2017.md) on synthetic run folders
+wetbed_add_test(test_tang2017_compare SOURCES test_tang2017_compare.cpp LABELS unit)
