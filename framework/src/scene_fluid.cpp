@@ -20,6 +20,7 @@ const std::vector<Key> kGuardKeys = {{"min_eps"}, {"max_drag_relaxation"}};
 const std::vector<Key> kSolverKeys = {{"linear_solver"}, {"tolerance"}, {"max_iterations"}};
 const std::vector<Key> kFaceObjKeys = {{"type", true}, {"patches"}, {"velocity"}, {"rest"},
                                        {"pressure"}};
+const std::vector<Key> kScheduleKeys = {{"ramp", true}};
 
 const std::vector<std::string> kFaces = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
 const std::vector<std::string> kFaceKinds = {"no_slip", "free_slip", "pressure_outlet",
@@ -73,8 +74,7 @@ struct CflParts {
 CflParts cfl_parts(const FluidScene &f) {
   CflParts c;
   c.umax = std::hypot(f.initial_velocity[0], f.initial_velocity[1], f.initial_velocity[2]);
-  for (const auto &bc : f.gas.faces)
-    for (const auto &pt : bc.patches) c.umax = std::max(c.umax, pt.velocity);
+  c.umax = std::max(c.umax, gas::max_inlet_speed(f.gas));
   c.dxmin = HUGE_VAL;
   for (std::size_t k = 0; k < 3; ++k) c.dxmin = std::min(c.dxmin, (f.gas.hi[k] - f.gas.lo[k]) / f.gas.cells[k]);
   return c;
@@ -293,15 +293,13 @@ class FluidResolver {
       return false;
     }
     if (o.has("velocity")) {
-      auto u = c_.number(o, "velocity", Bound::positive());
-      if (!u) return false;
       gas::InletPatch whole;
+      if (!inlet_velocity(*o.get("velocity"), o.at("velocity"), whole)) return false;
       const auto ax = tangential_axes(fi / 2);
       for (int t = 0; t < 2; ++t) {
         whole.lo[static_cast<std::size_t>(t)] = s_.domain.lo[static_cast<std::size_t>(ax[static_cast<std::size_t>(t)])];
         whole.hi[static_cast<std::size_t>(t)] = s_.domain.hi[static_cast<std::size_t>(ax[static_cast<std::size_t>(t)])];
       }
-      whole.velocity = *u;
       bc.patches = {whole};
       return true;
     }
@@ -351,7 +349,7 @@ class FluidResolver {
         pt.lo[t] = std::max(lo, dlo);
         pt.hi[t] = std::min(hi, dhi);
       }
-      if (auto u = c_.number(po, "velocity", Bound::positive())) pt.velocity = *u; else ok = false;
+      if (const json *u = po.get("velocity")) ok &= inlet_velocity(*u, po.at("velocity"), pt);
       for (std::size_t j = 0; j < bc.patches.size(); ++j) {
         const auto &q = bc.patches[j];
         const double ox = std::min(pt.hi[0], q.hi[0]) - std::max(pt.lo[0], q.lo[0]);
@@ -365,6 +363,62 @@ class FluidResolver {
       bc.patches.push_back(pt);
     }
     return ok;
+  }
+
+  // An inlet velocity: a number (m/s, > 0) or a piecewise-linear schedule
+  // {"ramp": [[t0, v0], [t1, v1], ...]} (s, m/s; times strictly increasing, velocities
+  // >= 0 and not all 0; constant outside). The patch's `velocity` becomes the schedule's
+  // maximum, which the start-up checks use (gas.hpp InletPatch).
+  bool inlet_velocity(const json &v, const std::string &p, gas::InletPatch &pt) {
+    if (v.is_number()) {
+      auto u = c_.number(v, p, Bound::positive());
+      if (u) pt.velocity = *u;
+      return u.has_value();
+    }
+    if (!v.is_object()) {
+      c_.error(p, &v, "expected a number (m/s) or a schedule {\"ramp\": [[t0, v0], [t1, v1], ...]} (s, m/s)");
+      return false;
+    }
+    Obj o = c_.object(&v, p, kScheduleKeys, "for an inlet velocity schedule");
+    if (!o || !o.has("ramp")) return false;
+    const std::string rp = o.at("ramp");
+    const json *r = c_.array(o.get("ramp"), rp);
+    if (!r) return false;
+    if (r->empty()) {
+      c_.error(rp, r, "a schedule needs at least one point [t (s), v (m/s)]");
+      return false;
+    }
+    bool ok = true;
+    for (std::size_t i = 0; i < r->size(); ++i) {
+      const std::string pp = path_index(rp, i);
+      const json &e = (*r)[i];
+      if (!e.is_array() || e.size() != 2) {
+        c_.error(pp, &e, "expected a point [t (s), v (m/s)]");
+        ok = false;
+        continue;
+      }
+      auto t = c_.number(e[0], path_index(pp, 0));
+      auto u = c_.number(e[1], path_index(pp, 1), Bound::non_negative());
+      if (!t || !u) {
+        ok = false;
+        continue;
+      }
+      if (!pt.ramp.empty() && !(*t > pt.ramp.back()[0])) {
+        c_.error(path_index(pp, 0), &e[0], "the times of a schedule must increase strictly: the previous point is at " +
+                                               num_text(pt.ramp.back()[0]) + " s");
+        ok = false;
+        continue;
+      }
+      pt.ramp.push_back({*t, *u});
+    }
+    if (!ok) return false;
+    pt.velocity = 0;
+    for (const auto &q : pt.ramp) pt.velocity = std::max(pt.velocity, q[1]);
+    if (!(pt.velocity > 0)) {
+      c_.error(rp, r, "every velocity of the schedule is 0: an inlet must bring gas at some time");
+      return false;
+    }
+    return true;
   }
 
   void cfl(const Obj &fl, const FluidScene &f) {
@@ -382,6 +436,13 @@ class FluidResolver {
   Checker &c_;
   const Scene &s_;
 };
+
+json velocity_json(const gas::InletPatch &pt) {
+  if (pt.ramp.empty()) return pt.velocity;
+  json r = json::array();
+  for (const auto &q : pt.ramp) r.push_back({q[0], q[1]});
+  return {{"ramp", r}};
+}
 
 const char *kind_text(gas::FaceKind k) {
   switch (k) {
@@ -440,7 +501,7 @@ json fluid_json(const FluidScene &f) {
       for (const auto &pt : bc.patches)
         ps.push_back({{axis_name(ax[0]), {pt.lo[0], pt.hi[0]}},
                       {axis_name(ax[1]), {pt.lo[1], pt.hi[1]}},
-                      {"velocity", pt.velocity}});
+                      {"velocity", velocity_json(pt)}});
       fj["patches"] = ps;
     }
     b[kFaces[fi]] = fj;

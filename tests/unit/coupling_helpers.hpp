@@ -2,10 +2,14 @@
 // drag closure (tests/unit/plugins/test_drag.cpp), and a small fluidised-bed scene.
 #pragma once
 
+#include <wetbed/errors.hpp>
 #include <wetbed/registry.hpp>
 #include <wetbed/scene.hpp>
 
 #include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
 
 namespace wbtest {
 
@@ -20,6 +24,18 @@ inline const wetbed::PluginRegistry &coupling_registry() {
 
 inline wetbed::Scene resolve_coupled(const nlohmann::json &scene) {
   return wetbed::resolve_scene(scene, coupling_registry());
+}
+
+// Every issue of an invalid scene as "path: message (got value)"; empty when it resolves.
+inline std::vector<std::string> coupled_issues(const nlohmann::json &scene) {
+  try {
+    resolve_coupled(scene);
+  } catch (const wetbed::InputError &e) {
+    std::vector<std::string> out;
+    for (const wetbed::Issue &i : e.issues()) out.push_back(i.str());
+    return out;
+  }
+  return {};
 }
 
 // A 2 x 1 x 4 cm column, 4 x 2 x 8 cells, a uniform inlet at the bottom, outlet on top,

@@ -15,17 +15,7 @@ using nlohmann::json;
 
 namespace {
 
-// Every issue of an invalid scene as "path: message (got value)".
-std::vector<std::string> issues_of(const json &scene) {
-  try {
-    wbtest::resolve_coupled(scene);
-  } catch (const InputError &e) {
-    std::vector<std::string> out;
-    for (const Issue &i : e.issues()) out.push_back(i.str());
-    return out;
-  }
-  return {};
-}
+std::vector<std::string> issues_of(const json &scene) { return wbtest::coupled_issues(scene); }
 
 // An issue at `path` whose text contains every fragment.
 ::testing::AssertionResult has_issue(const std::vector<std::string> &issues, const std::string &path,

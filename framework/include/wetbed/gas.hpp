@@ -41,6 +41,13 @@ struct InletPatch {
   // distributor delivers it): the gas velocity on a cell face is velocity / eps of the
   // adjacent cell, so the volume flow in is exact whatever the bed does, and a cell face
   // partly covered by patches gets their area-weighted flow.
+  // A schedule: piecewise-linear in time through the points (t, v), times strictly
+  // increasing, constant before the first and after the last point; empty: the constant
+  // `velocity`. With a schedule, `velocity` holds the schedule's maximum, so every
+  // start-up check (CFL, coupling interval, mass balance) sees the fastest gas it brings.
+  // The value is a pure function of time (nothing to checkpoint).
+  std::vector<std::array<double, 2>> ramp{};  // {} keeps 3-value aggregate inits warning-free
+  double velocity_at(double t) const;
 };
 
 struct FaceBC {
@@ -80,6 +87,10 @@ struct GasSettings {
   std::string scene_path = "fluid";
 };
 
+// The fastest inlet speed of the settings over all time (schedules at their maximum):
+// the figure the start-up checks (gas CFL, coupling interval, DEM time step) use.
+double max_inlet_speed(const GasSettings &s);
+
 // What one advance did, for the timing table and summary.json.
 struct StepReport {
   int iterations = 0;         // pressure solver iterations
@@ -118,6 +129,10 @@ class GasSolver {
   // One gas step of length dt. Throws NonFiniteError naming the cell if the result is
   // not finite, SolverError (errors.hpp) if the pressure solve does not converge.
   StepReport advance(double dt);
+  // Evaluates the scheduled inlets (InletPatch::ramp) at time t, for the next advance
+  // (callers pass the time that advance ends at: the implicit step's boundary values).
+  // Without schedules it does nothing; with them the inflow is a function of t alone.
+  void set_inlet_time(double t);
 
   // Results (cell-centred, size n_cells): velocities averaged from the faces, pressure
   // relative to the outlet, and the pressure gradient at the centres (central

@@ -277,9 +277,7 @@ Coupling::~Coupling() = default;
 //   particle relaxation  tau_p = m / K          (the drag is held for a gas step)
 //   gas relaxation       tau_g = rho_g eps V_p / (phi K)   (explicit coupling only)
 void Coupling::check_interval(const Scene &scene) {
-  double umax = 0;
-  for (const auto &bc : f_.gas.faces)
-    for (const auto &pt : bc.patches) umax = std::max(umax, pt.velocity);
+  const double umax = gas::max_inlet_speed(f_.gas);
   double dmin = HUGE_VAL, rho = HUGE_VAL;
   for (const auto &m : scene.materials) {
     dmin = std::min(dmin, m.diameter);
@@ -324,6 +322,8 @@ void Coupling::update(const ParticleStore &p, std::uint64_t step) {
   {
     ScopedTimer tm(timers_, t_solve_, g.n_cells());
     try {
+      // scheduled inlets at the time this gas step ends (DEM step `step` is at step * dt)
+      solver_->set_inlet_time((static_cast<double>(step) + every_) * (dt_gas_ / every_));
       r = solver_->advance(dt_gas_);
     } catch (const SolverError &e) {
       throw SolverError(std::string(e.what()) + " (gas step at DEM step " + std::to_string(step) + ")");

@@ -105,6 +105,17 @@ std::vector<Issue> validate(const GasSettings &s) {
       const std::string pp = fp + ".patches" + bracket(i);
       if (!(std::isfinite(pa.velocity) && pa.velocity >= 0))
         add(pp + ".velocity", num(pa.velocity), "must be finite and >= 0 (m/s into the domain)");
+      for (std::size_t r = 0; r < pa.ramp.size(); ++r) {
+        const auto &pt = pa.ramp[r];
+        if (!(std::isfinite(pt[0]) && std::isfinite(pt[1]) && pt[1] >= 0 && (r == 0 || pt[0] > pa.ramp[r - 1][0]))) {
+          std::string point = "[";  // built by appending: GCC 12's -Wrestrict misfires on "[" + string
+          point += num(pt[0]);
+          point += ", ";
+          point += num(pt[1]);
+          point += "]";
+          add(pp + ".ramp" + bracket(r), point, "needs a finite time after the previous point's and a finite velocity >= 0");
+        }
+      }
       double area = 1;
       for (int j = 0; j < 2; ++j) {
         const auto tj = std::size_t(t[j]);
@@ -160,11 +171,15 @@ GasSolver::Impl::Impl(const GasSettings &settings) : s(settings) {
         }
         const double x0 = g.lo[t0] + i * g.h[t0], y0 = g.lo[t1] + j * g.h[t1];
         double covered = 0, flow = 0;
-        for (const InletPatch &pa : bc.patches) {
+        for (std::size_t pi = 0; pi < bc.patches.size(); ++pi) {
+          const InletPatch &pa = bc.patches[pi];
           const double frac = overlap(pa.lo[0], pa.hi[0], x0, x0 + g.h[t0]) / g.h[t0] *
                               overlap(pa.lo[1], pa.hi[1], y0, y0 + g.h[t1]) / g.h[t1];
           covered += frac;
-          flow += frac * pa.velocity;
+          if (pa.ramp.empty())
+            flow += frac * pa.velocity;
+          else if (frac > 0)
+            b.scheduled.push_back({idx, pi, frac});  // its flow is added by set_inlet_time
         }
         if (covered > 1e-12) {
           b.kind[idx] = Boundary::inlet;
@@ -173,7 +188,9 @@ GasSolver::Impl::Impl(const GasSettings &settings) : s(settings) {
           b.kind[idx] = bc.rest == FaceKind::free_slip ? Boundary::free_slip : Boundary::no_slip;
         }
       }
+    if (!b.scheduled.empty()) b.inflow_fixed = b.inflow;
   }
+  set_inlet_time(0.0);
   const std::size_t nc = g.n_cells();
   p.assign(nc, 0.0);
   dp.assign(nc, 0.0);
@@ -302,6 +319,41 @@ void GasSolver::set_exchange(std::span<const double> kk, std::span<const double>
   m.src[0].assign(sx.begin(), sx.end());
   m.src[1].assign(sy.begin(), sy.end());
   m.src[2].assign(sz.begin(), sz.end());
+}
+
+void GasSolver::Impl::set_inlet_time(double t) {
+  for (int f = 0; f < 6; ++f) {
+    BoundaryFace &b = bf[std::size_t(f)];
+    if (b.scheduled.empty()) continue;
+    const std::vector<InletPatch> &patches = s.faces[std::size_t(f)].patches;
+    b.inflow = b.inflow_fixed;
+    for (const BoundaryFace::Scheduled &sc : b.scheduled) b.inflow[sc.index] += sc.fraction * patches[sc.patch].velocity_at(t);
+  }
+}
+
+void GasSolver::set_inlet_time(double t) {
+  if (!std::isfinite(t)) throw InputError("gas: set_inlet_time needs a finite time (got " + num(t) + ")");
+  impl_->set_inlet_time(t);
+}
+
+double InletPatch::velocity_at(double t) const {
+  if (ramp.empty()) return velocity;
+  if (t <= ramp.front()[0]) return ramp.front()[1];
+  if (t >= ramp.back()[0]) return ramp.back()[1];
+  const auto next = std::upper_bound(ramp.begin(), ramp.end(), t,
+                                     [](double x, const std::array<double, 2> &p) { return x < p[0]; });
+  const auto &b = *next, &a = *(next - 1);
+  return a[1] + (b[1] - a[1]) * (t - a[0]) / (b[0] - a[0]);
+}
+
+double max_inlet_speed(const GasSettings &s) {
+  double umax = 0;
+  for (const FaceBC &bc : s.faces)
+    for (const InletPatch &pt : bc.patches) {
+      umax = std::max(umax, pt.velocity);
+      for (const auto &r : pt.ramp) umax = std::max(umax, r[1]);
+    }
+  return umax;
 }
 
 StepReport GasSolver::advance(double dt) {

@@ -71,6 +71,14 @@ struct BoundaryFace {
   std::array<int, 2> t{};     // the tangential axes, in x,y,z order
   std::vector<Boundary> kind; // index: i_t0 + n[t0] * i_t1
   std::vector<double> inflow; // m/s, superficial, into the domain
+  // Scheduled patches (InletPatch::ramp) only: the constant patches' part of inflow, and
+  // each scheduled patch's area fraction of a cell face; set_inlet_time adds them up.
+  struct Scheduled {
+    std::size_t index, patch;
+    double fraction;
+  };
+  std::vector<Scheduled> scheduled;
+  std::vector<double> inflow_fixed;
 };
 
 // A sparse matrix with a fixed 7-point pattern whose values are rewritten in place every
@@ -189,6 +197,7 @@ struct GasSolver::Impl {
   double face_eps(int a, const std::array<int, 3> &q, const std::vector<double> &e) const;
 
   StepReport advance(double dt);
+  void set_inlet_time(double t);
   void assemble_momentum(int a, double dt);
   void solve_momentum(int a, StepReport &rep);
   void project(double dt, StepReport &rep);
