@@ -2,6 +2,7 @@
 // filled, walls turned into point/normal, models looked up and their parameters
 // validated; then the resolved scene (resolved.json) is written back from the result.
 #include "scene_check.hpp"
+#include "shadow_scene.hpp"
 
 #include <algorithm>
 #include <array>
@@ -57,7 +58,7 @@ const std::vector<Key> kWallKeys = {{"name", true}, {"plane"},    {"point"},
                                     {"normal"},     {"friction"}, {"outlet"}};
 const std::vector<Key> kBodyForceKeys = {{"region"}, {"acceleration", true}};
 const std::vector<Key> kCheckpointKeys = {{"every", true}, {"keep"}};
-const std::vector<Key> kEffectsKeys = {{"contact"}, {"cohesion"}, {"analysis"}, {"drag"}};
+const std::vector<Key> kEffectsKeys = {{"contact"}, {"cohesion"}, {"analysis"}, {"drag"}, {"shadow"}};
 const std::vector<Key> kLiquidKeys = {{"fraction", true}, {"reading"}, {"sets"},
                                       {"split"},           {"share"},   {"bridge_volume"}};
 const std::vector<std::string> kLiquidReadings = {"volume_fraction", "v_over_r3"};
@@ -674,6 +675,9 @@ class Resolver {
       c_.error(e.at("drag"), nullptr,
                "a fluid with particles needs a drag closure (effects.drag = {\"model\": NAME, ...}); " +
                    available(WB_STAGE_DRAG));
+    s_.shadow = detail::resolve_shadow(
+        e, c_, [&](const json *v, const std::string &p, wb_stage st) { return model(v, p, st, {"model"}); },
+        e.has("drag"), e.has("cohesion"));
   }
 
   // effects.cohesion: the law (validated by its plugin's schema) and the host key
@@ -836,6 +840,11 @@ json resolved_json(const Scene &s) {
   if (s.drag) {
     effects["drag"] = model_json(*s.drag, false);
     record(*s.drag);
+  }
+  if (s.shadow) {
+    effects["shadow"] = detail::shadow_json(*s.shadow);
+    for (const auto *ms : {&s.shadow->drag, &s.shadow->cohesion})
+      for (const ModelChoice &m : *ms) record(m);
   }
   if (!s.analysis.empty()) {
     effects["analysis"] = json::array();

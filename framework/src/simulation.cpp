@@ -3,6 +3,8 @@
 #include <wetbed/insertion.hpp>
 #include <wetbed/simulation.hpp>
 
+#include "shadow.hpp"
+
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
@@ -62,6 +64,7 @@ struct Simulation::ThreadScratch {
   std::vector<double> vgap, vfn;
   std::vector<std::uint32_t> vslot;                          // wet
   std::vector<double> vfnc, vnx, vny, vnz, vftx, vfty, vftz, vftcx, vftcy, vftcz;  // split
+  shadow::PairColumns shadow;  // bridged pairs' inputs, shadow sample steps only
   std::exception_ptr error;  // exceptions must not leave an OpenMP region
 
   void reserve(std::size_t hist_stride, std::size_t nstages) {
@@ -224,6 +227,10 @@ Simulation::Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt
   // the t = 0 samples see the pairs (and elastic energy) of this first evaluation
   for (const AnalysisStage &a : analysis_) want_pairs_in_view_ |= a.next <= 0.5 * dt_;
   if (scene.fluid) coupling_ = std::make_unique<coupling::Coupling>(scene, host, timers_, dt_);
+  if (scene.shadow)
+    shadow_ = std::make_unique<shadow::Shadow>(
+        *scene.shadow, cohesion_stage_ >= 0 ? stages_[static_cast<std::size_t>(cohesion_stage_)].instance.get() : nullptr,
+        host, timers_);
   compute_forces();
   check_finite();
 }
@@ -347,6 +354,7 @@ void Simulation::pair_pass_t(bool diagnose) {
   const double crange = contact_range_;  // wet: pairs without a bridge are in range below it
   const int co_stage = cohesion_stage_;
   const bool films = need_films_;
+  const bool shadow_capture = shadow_capture_;
   ParticleStore &P = p_;
   const PlaneWall *__restrict W = walls_.data();
 
@@ -489,6 +497,13 @@ void Simulation::pair_pass_t(bool diagnose) {
                 S.ftz0[q] = bftz[q] - S.ftz0[q];
               }
         }
+        if constexpr (wet)
+          if (shadow_capture)  // the inputs the driving law just saw, for the shadow laws
+            for (std::size_t q = 0; q < k; ++q)
+              if (bbv[q] > 0)
+                S.shadow.push(bi[q], bj[q], walls, bgap[q], bnx[q], bny[q], bnz[q], bvn[q], bvtx[q], bvty[q],
+                              bvtz[q], bri[q], brj[q], breff[q], bmeff[q], bbv[q], film[bi[q]],
+                              walls ? 0.0 : film[bj[q]]);
         if constexpr (wet) {
           // Bridge life cycle: a bridge ruptures beyond the model's rupture distance; a
           // touching pair with liquid on a surface and no bridge gets one (applied after
@@ -961,9 +976,19 @@ void Simulation::compute_forces() {
       v->clear();
     s->vslot.clear();
   }
+  const double t_eval = static_cast<double>(eval_step_) * dt_;
+  shadow_capture_ = shadow_ && shadow_->cohesion_due(t_eval, dt_);
+  if (shadow_capture_)
+    for (auto &s : scratch_) s->shadow.clear();
   if (!stages_.empty()) {
     pair_pass(false, false);
     if (!walls_.empty()) pair_pass(true, false);
+  }
+  if (shadow_capture_) {
+    std::vector<const shadow::PairColumns *> cols;
+    for (auto &s : scratch_) cols.push_back(&s->shadow);
+    shadow_->sample_cohesion(cols, dt_, wall_friction_.data(), t_eval);
+    shadow_capture_ = false;
   }
   // Deterministic reduction, owner computes: the thread of range t sums every buffer,
   // in buffer order, into the particles of range t (and clears what it read), so each
@@ -1063,7 +1088,11 @@ void Simulation::compute_forces() {
   // gas coupling: the gas steps every fluid.every steps; its drag and pressure force
   // stay on the particles in between
   if (coupling_) {
-    if (coupling_->due(eval_step_)) coupling_->update(p_, eval_step_);
+    if (coupling_->due(eval_step_)) {
+      const bool shadow_drag = shadow_ && shadow_->drag_due(t_eval, dt_);
+      coupling_->update(p_, eval_step_, shadow_drag ? shadow_.get() : nullptr);
+      if (shadow_drag) shadow_->drag_sampled(t_eval, dt_);
+    }
     coupling_->add_forces(p_);
   }
 }
@@ -1406,6 +1435,10 @@ nlohmann::json Simulation::run() {
     } catch (const std::exception &e) {
       throw PluginError(a.name + " returned observables that are not JSON: " + e.what());
     }
+  }
+  if (shadow_) {
+    obs["shadow"] = shadow_->observables();
+    if (out_) shadow_->write(*out_);
   }
   s["observables"] = obs;
   return s;

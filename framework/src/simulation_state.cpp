@@ -10,6 +10,8 @@
 #include <wetbed/errors.hpp>
 #include <wetbed/simulation.hpp>
 
+#include "shadow.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -105,6 +107,7 @@ ckpt::Sections Simulation::save_state(const nlohmann::json &outputs) {
   for (const PairStage &st : stages_) save_model(s, st.name, *st.instance);
   for (std::size_t k = 0; k < analysis_.size(); ++k)
     save_model(s, "analysis[" + std::to_string(k) + "]", *analysis_[k].instance);
+  if (shadow_) s.add("shadow", shadow_->save_state());
   return s;
 }
 
@@ -180,6 +183,7 @@ void Simulation::load_state(const ckpt::Sections &s) {
   for (const PairStage &st : stages_) load_model(s, st.name, *st.instance);
   for (std::size_t k = 0; k < analysis_.size(); ++k)
     load_model(s, "analysis[" + std::to_string(k) + "]", *analysis_[k].instance);
+  if (shadow_) shadow_->load_state(s.at("shadow"));
   // (the per-range force buffers are zero between steps, and compute_forces resizes
   // them when the particle count differs from the one they were sized for)
   resumed_ = true;

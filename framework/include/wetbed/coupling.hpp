@@ -110,6 +110,15 @@ struct GasFields {
   std::span<const double> ux, uy, uz, dpdx, dpdy, dpdz;
 };
 
+// Sees each particle batch the driving closure evaluated, f_hat filled (shadow closures,
+// shadow.hpp). It must not change anything the dynamics read.
+class BatchObserver {
+ public:
+  virtual ~BatchObserver() = default;
+  virtual void observe(const wb_particle_batch &driving) = 0;
+  virtual int timer() const = 0;  // the Timers entry its cost is recorded in
+};
+
 // The per-particle side of the coupling and the exchange terms, independent of the gas
 // solver (tests drive it with given fields).
 class Exchange {
@@ -153,9 +162,15 @@ class Exchange {
   std::string drag_label() const;
   // The closure's f_hat for one particle of diameter d at gas fraction eps and slip (m/s).
   double f_hat(double d, double eps, double slip) const;
+  // After exchange(): the batches the closure saw, rebuilt and evaluated again by the
+  // driving closure (same inputs, same f_hat), each handed to `obs`.
+  void observe_batches(const ParticleStore &p, double dt_gas, BatchObserver &obs);
 
  private:
   void closure(const ParticleStore &p, double dt_gas);
+  // The drag batch of particles [b0, b0 + m) at the interpolated gas velocity; f_hat is
+  // filled by the driving closure.
+  wb_particle_batch driving_batch(const ParticleStore &p, std::size_t b0, std::size_t m, double dt_gas);
   const FluidScene &f_;
   Grid g_;
   Kernel kernel_;
@@ -180,8 +195,9 @@ class Coupling {
   ~Coupling();
   // The gas step falls on DEM steps 0, every, 2 every, ...
   bool due(std::uint64_t step) const { return step % static_cast<std::uint64_t>(every_) == 0; }
-  // void fraction -> exchange -> gas advance -> forces
-  void update(const ParticleStore &p, std::uint64_t step);
+  // void fraction -> exchange -> gas advance -> forces; `shadow` (may be null) sees the
+  // closure's batches after the exchange
+  void update(const ParticleStore &p, std::uint64_t step, BatchObserver *shadow = nullptr);
   void add_forces(ParticleStore &p) const { ex_.add_forces(p); }
   void reorder(const std::vector<std::uint32_t> &order) { ex_.reorder(order); }
   void fill_view(wb_state_view &v) const;

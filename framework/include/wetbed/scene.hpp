@@ -119,6 +119,23 @@ struct LiquidSpec {
   double initial_film(double r, std::size_t set) const;
 };
 
+// Bin edges of one axis of a shadow-closure map (effects.shadow.*_bins): ascending,
+// at least two; a value outside [edges.front(), edges.back()) is counted, not binned.
+struct ShadowBins {
+  std::vector<double> edges;
+  bool log = false;  // from {"spacing": "log"} (for resolved.json)
+};
+
+// effects.shadow: closures evaluated on the live state beside the driving ones, never
+// acting on the dynamics (shadow.hpp). Absent: nothing is built.
+struct ShadowScene {
+  std::vector<ModelChoice> drag;      // each beside effects.drag
+  std::vector<ModelChoice> cohesion;  // each beside effects.cohesion
+  double start = 0, every = 0;        // s; every 0 = every gas step / every step
+  ShadowBins eps, re;                 // drag: gas fraction, Re = rho_g eps d W / mu
+  ShadowBins gap, volume;             // cohesion: S / R and V / R^3, R = 2 r_eff
+};
+
 struct Scene {
   int schema_version = 1;
   std::string description;
@@ -148,6 +165,7 @@ struct Scene {
   std::optional<CheckpointSettings> checkpoint;
   std::optional<FluidScene> fluid;    // no `fluid`: pure DEM, no grid
   std::optional<ModelChoice> drag;    // effects.drag (requires fluid)
+  std::optional<ShadowScene> shadow;  // effects.shadow (requires drag or cohesion)
   nlohmann::json resolved;      // the whole scene with defaults filled (resolved.json)
 };
 

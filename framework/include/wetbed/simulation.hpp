@@ -22,6 +22,9 @@ namespace wetbed {
 namespace coupling {
 class Coupling;
 }
+namespace shadow {
+class Shadow;
+}
 
 struct RunOptions {
   int threads = 0;          // 0: OpenMP default
@@ -161,6 +164,9 @@ class Simulation {
   std::uint64_t bridges_formed_ = 0, bridges_ruptured_ = 0;
   std::vector<double> view_bv_, view_fnc_;
   std::vector<double> split_c_, split_w_;  // force split: contact xyz, cohesion xyz (sampling steps)
+  // effects.shadow (null without): closures evaluated beside the driving ones
+  std::unique_ptr<shadow::Shadow> shadow_;
+  bool shadow_capture_ = false;  // this evaluation copies the bridged pairs for it
 };
 
 }  // namespace wetbed

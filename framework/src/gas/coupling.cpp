@@ -86,32 +86,7 @@ void Exchange::closure(const ParticleStore &p, double dt_gas) {
   const double relax = f_.max_drag_relaxation;
   for (std::size_t b0 = 0; b0 < n; b0 += kDragBatch) {
     const std::size_t m = std::min(kDragBatch, n - b0);
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::size_t a = b0 + q;
-      const double wx = ux_p_[a] - p.vx[a], wy = uy_p_[a] - p.vy[a], wz = uz_p_[a] - p.vz[a];
-      const double w = std::sqrt(wx * wx + wy * wy + wz * wz);
-      const double d = 2.0 * p.radius[a];
-      b_index_[q] = static_cast<std::uint32_t>(a);
-      b_diam_[q] = d;
-      b_eps_[q] = eps_p_[a];
-      b_slip_[q] = w;
-      b_re_[q] = rho_g_ * eps_p_[a] * d * w / mu_g_;
-      b_fhat_[q] = 0;
-    }
-    wb_particle_batch batch{};
-    batch.n = m;
-    batch.dt = dt_gas;
-    batch.gas_density = rho_g_;
-    batch.gas_viscosity = mu_g_;
-    batch.index = b_index_.data();
-    batch.diameter = b_diam_.data();
-    batch.eps = b_eps_.data();
-    batch.slip = b_slip_.data();
-    batch.re = b_re_.data();
-    batch.f_hat = b_fhat_.data();
-    wb_error err{};
-    if (drag_->desc().compute_particles(drag_->self(), &batch, &err) != 0)
-      throw PluginError("drag model " + drag_->label() + " reported an error: " + err.message);
+    driving_batch(p, b0, m, dt_gas);
     for (std::size_t q = 0; q < m; ++q) {
       const std::size_t a = b0 + q;
       const double fh = b_fhat_[q];
@@ -135,6 +110,45 @@ void Exchange::closure(const ParticleStore &p, double dt_gas) {
       }
       coef_[a] = k;
     }
+  }
+}
+
+wb_particle_batch Exchange::driving_batch(const ParticleStore &p, std::size_t b0, std::size_t m, double dt_gas) {
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::size_t a = b0 + q;
+    const double wx = ux_p_[a] - p.vx[a], wy = uy_p_[a] - p.vy[a], wz = uz_p_[a] - p.vz[a];
+    const double w = std::sqrt(wx * wx + wy * wy + wz * wz);
+    const double d = 2.0 * p.radius[a];
+    b_index_[q] = static_cast<std::uint32_t>(a);
+    b_diam_[q] = d;
+    b_eps_[q] = eps_p_[a];
+    b_slip_[q] = w;
+    b_re_[q] = rho_g_ * eps_p_[a] * d * w / mu_g_;
+    b_fhat_[q] = 0;
+  }
+  wb_particle_batch batch{};
+  batch.n = m;
+  batch.dt = dt_gas;
+  batch.gas_density = rho_g_;
+  batch.gas_viscosity = mu_g_;
+  batch.index = b_index_.data();
+  batch.diameter = b_diam_.data();
+  batch.eps = b_eps_.data();
+  batch.slip = b_slip_.data();
+  batch.re = b_re_.data();
+  batch.f_hat = b_fhat_.data();
+  wb_error err{};
+  if (drag_->desc().compute_particles(drag_->self(), &batch, &err) != 0)
+    throw PluginError("drag model " + drag_->label() + " reported an error: " + err.message);
+  return batch;
+}
+
+void Exchange::observe_batches(const ParticleStore &p, double dt_gas, BatchObserver &obs) {
+  ScopedTimer tm(timers_, obs.timer(), p.size());
+  const std::size_t n = p.size();
+  for (std::size_t b0 = 0; b0 < n; b0 += kDragBatch) {
+    const std::size_t m = std::min(kDragBatch, n - b0);
+    obs.observe(driving_batch(p, b0, m, dt_gas));
   }
 }
 
@@ -312,11 +326,12 @@ void Coupling::check_interval(const Scene &scene) {
                  every_, dt_gas_, tau_g, std::max(1, static_cast<int>(tau_g / (dt_gas_ / every_))));
 }
 
-void Coupling::update(const ParticleStore &p, std::uint64_t step) {
+void Coupling::update(const ParticleStore &p, std::uint64_t step, BatchObserver *shadow) {
   const std::span<const double> eps = ex_.void_fraction(p);
   solver_->set_void_fraction(eps);
   const gas::GasSolver &g = *solver_;
   ex_.exchange(p, GasFields{g.ux(), g.uy(), g.uz(), g.dpdx(), g.dpdy(), g.dpdz()}, dt_gas_);
+  if (shadow) ex_.observe_batches(p, dt_gas_, *shadow);  // reads the exchange's inputs only
   solver_->set_exchange(ex_.k(), ex_.sx(), ex_.sy(), ex_.sz());
   gas::StepReport r;
   {
