@@ -18,58 +18,28 @@ listed data set is read with vtkXMLPolyDataReader:
 Exit status: 0 on success, 1 when VTK reports an error or a file is missing, 2 on bad
 usage, 3 when the vtk Python module is not installed (Debian: python3-vtk9).
 """
-import json
 import os
 import sys
 import xml.etree.ElementTree as ET
 
-try:
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
-    from vtkmodules.vtkCommonCore import vtkCommand
-except ImportError as exc:  # pragma: no cover - depends on the machine
-    print(f"read_vtk_check: cannot import vtk ({exc}) with {sys.executable}; install "
-          "python3-vtk9 (tools/debian-packages.txt) and use the system python3",
-          file=sys.stderr)
-    sys.exit(3)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import vtk_check_common as vc  # noqa: E402
 
-
-class ErrorObserver:
-    """Collects VTK error and warning events (VTK only prints them otherwise)."""
-
-    def __init__(self):
-        self.messages = []
-
-    def __call__(self, obj, event, calldata=None):
-        self.messages.append(f"{event}")
+Reader, Command = vc.import_vtk("read_vtk_check", "vtkXMLPolyDataReader")
 
 
 def read_vtp(path):
-    if not os.path.isfile(path):
-        raise RuntimeError(f"{path}: no such file")
-    reader = vtkXMLPolyDataReader()
-    errors = ErrorObserver()
-    reader.AddObserver(vtkCommand.ErrorEvent, errors)
-    reader.AddObserver(vtkCommand.WarningEvent, errors)
-    reader.GetExecutive().AddObserver(vtkCommand.ErrorEvent, errors)
-    reader.SetFileName(path)
-    reader.Update()
-    if errors.messages or reader.GetErrorCode() != 0:
-        raise RuntimeError(f"{path}: VTK reported {errors.messages or reader.GetErrorCode()}")
-    poly = reader.GetOutput()
+    poly = vc.read_checked(Reader, Command, path)
     out = {
         "file": path,
         "points": poly.GetNumberOfPoints(),
         "verts": poly.GetNumberOfVerts(),
         "bounds": list(poly.GetBounds()) if poly.GetNumberOfPoints() else None,
-        "time": None,
+        "time": vc.time_value(poly),
         "arrays": {},
     }
     if poly.GetNumberOfPoints():
         out["first_point"] = list(poly.GetPoint(0))
-    fd = poly.GetFieldData()
-    tv = fd.GetArray("TimeValue") if fd else None
-    if tv is not None and tv.GetNumberOfTuples() > 0:
-        out["time"] = tv.GetTuple1(0)
     pd = poly.GetPointData()
     for i in range(pd.GetNumberOfArrays()):
         arr = pd.GetArray(i)
@@ -101,20 +71,10 @@ def read_pvd(path):
     return {"file": path, "datasets": sets}
 
 
-def main(argv):
-    if len(argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    path = argv[1]
-    try:
-        result = read_pvd(path) if path.endswith(".pvd") else read_vtp(path)
-    except (RuntimeError, ET.ParseError, OSError) as exc:
-        print(f"read_vtk_check: {exc}", file=sys.stderr)
-        return 1
-    json.dump(result, sys.stdout)
-    sys.stdout.write("\n")
-    return 0
+def read_any(path):
+    return read_pvd(path) if path.endswith(".pvd") else read_vtp(path)
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv))
+    sys.exit(vc.main(sys.argv, "read_vtk_check", __doc__, read_any,
+                     (RuntimeError, ET.ParseError, OSError)))

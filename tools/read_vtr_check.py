@@ -14,18 +14,13 @@ Cells are listed in VTK's order (x fastest), the order of wetbed's grids.
 Exit status: 0 on success, 1 when VTK reports an error or the file is missing, 2 on bad
 usage, 3 when the vtk Python module is not installed (Debian: python3-vtk9).
 """
-import json
 import os
 import sys
 
-try:
-    from vtkmodules.vtkIOXML import vtkXMLRectilinearGridReader
-    from vtkmodules.vtkCommonCore import vtkCommand
-except ImportError as exc:  # pragma: no cover - depends on the machine
-    print(f"read_vtr_check: cannot import vtk ({exc}) with {sys.executable}; install "
-          "python3-vtk9 (tools/debian-packages.txt) and use the system python3",
-          file=sys.stderr)
-    sys.exit(3)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import vtk_check_common as vc  # noqa: E402
+
+Reader, Command = vc.import_vtk("read_vtr_check", "vtkXMLRectilinearGridReader")
 
 
 def arrays(data):
@@ -42,44 +37,17 @@ def arrays(data):
 
 
 def read_vtr(path):
-    if not os.path.isfile(path):
-        raise RuntimeError(f"{path}: no such file")
-    messages = []
-    reader = vtkXMLRectilinearGridReader()
-    for obj in (reader, reader.GetExecutive()):
-        obj.AddObserver(vtkCommand.ErrorEvent, lambda o, e, *a: messages.append(e))
-    reader.AddObserver(vtkCommand.WarningEvent, lambda o, e, *a: messages.append(e))
-    reader.SetFileName(path)
-    reader.Update()
-    if messages or reader.GetErrorCode() != 0:
-        raise RuntimeError(f"{path}: VTK reported {messages or reader.GetErrorCode()}")
-    grid = reader.GetOutput()
-    fd = grid.GetFieldData()
-    tv = fd.GetArray("TimeValue") if fd else None
+    grid = vc.read_checked(Reader, Command, path)
     return {
         "file": path,
         "dimensions": list(grid.GetDimensions()),
         "cells": grid.GetNumberOfCells(),
         "bounds": list(grid.GetBounds()),
-        "time": tv.GetTuple1(0) if tv is not None and tv.GetNumberOfTuples() else None,
+        "time": vc.time_value(grid),
         "cell_arrays": arrays(grid.GetCellData()),
         "point_arrays": arrays(grid.GetPointData()),
     }
 
 
-def main(argv):
-    if len(argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    try:
-        result = read_vtr(argv[1])
-    except (RuntimeError, OSError) as exc:
-        print(f"read_vtr_check: {exc}", file=sys.stderr)
-        return 1
-    json.dump(result, sys.stdout)
-    sys.stdout.write("\n")
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main(sys.argv))
+    sys.exit(vc.main(sys.argv, "read_vtr_check", __doc__, read_vtr))

@@ -223,6 +223,34 @@ def plot_binned(fig, runs, title, x, y, count):
     fig.suptitle(title)
 
 
+def plot_ratio_map(fig, runs, title, x, y, value="mean_ratio"):
+    """A binned map (shadow closures): `value` over the x_lo..x_hi by y_lo..y_hi bins,
+    coloured around 1 (the driving closure), one panel per run. Empty bins stay blank;
+    a y axis whose edges span more than a decade is logarithmic."""
+    from matplotlib.colors import TwoSlopeNorm
+    axes = fig.subplots(1, len(runs), squeeze=False)[0]
+    for ax, (label, t) in zip(axes, runs):
+        xe = sorted(set(t.col(f"{x}_lo")) | set(t.col(f"{x}_hi")))
+        ye = sorted(set(t.col(f"{y}_lo")) | set(t.col(f"{y}_hi")))
+        grid = [[math.nan] * (len(xe) - 1) for _ in range(len(ye) - 1)]
+        for xl, yl, v in zip(t.col(f"{x}_lo"), t.col(f"{y}_lo"), t.col(value)):
+            grid[ye.index(yl)][xe.index(xl)] = v
+        vals = finite([v for row in grid for v in row])
+        if not vals:
+            ax.set_title(f"{label}: no samples", fontsize=9)
+            continue
+        lo, hi = min(min(vals), 0.999), max(max(vals), 1.001)
+        mesh = ax.pcolormesh(xe, ye, grid, cmap="RdBu_r", norm=TwoSlopeNorm(1.0, lo, hi))
+        fig.colorbar(mesh, ax=ax, label=t.label(value), shrink=0.85)
+        if ye[0] > 0 and ye[-1] / ye[0] > 10:
+            ax.set_yscale("log")
+        ax.set_xlabel(t.label(f"{x}_lo").replace("_lo", ""))
+        ax.set_ylabel(t.label(f"{y}_lo").replace("_lo", ""))
+        if len(runs) > 1:
+            ax.set_title(label, fontsize=9)
+    fig.suptitle(f"{title}: {value} (shadow / driving)")
+
+
 def plot_timing(fig, runs, title):
     ax = fig.subplots()
     width = 0.8 / len(runs)
@@ -293,6 +321,10 @@ def kind_of(name):
                 return plot_profiles(fig, runs, title, "height", "x", ys)
             return plot_series(fig, runs, title)
         return profiles
+    if stem.startswith("shadow_drag_"):
+        return lambda fig, runs, title: plot_ratio_map(fig, runs, title, "eps", "re")
+    if stem.startswith("shadow_cohesion_"):
+        return lambda fig, runs, title: plot_ratio_map(fig, runs, title, "gap", "volume")
     if stem.endswith("spectrum"):
         return plot_spectrum
     if stem == "timing":
