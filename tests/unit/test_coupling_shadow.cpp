@@ -4,6 +4,7 @@
 // with twice the surface tension 2 (the capillary force is linear in gamma, the
 // lubrication does not depend on it); the dynamics are bitwise the same with and without
 // shadows; bad input names its path.
+#include "coupling_helpers.hpp"
 #include "run_helpers.hpp"
 #include "shadow.hpp"
 
@@ -22,23 +23,13 @@ using nlohmann::json;
 
 namespace {
 
-// A 2 x 1 x 4 cm column of 2 mm glass beads fluidised by a 1.5 m/s inlet (beetstra).
+// coupling_helpers.hpp's column of 2 mm glass beads, fluidised by a 1.5 m/s inlet
+// (beetstra), 4 ms.
 json coupled_scene(const json &shadow, int count = 150) {
-  json s = {{"schema_version", 1},
-            {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.02, 0.01, 0.04}}}},
-            {"time", {{"dt", 1e-5}, {"end", 4e-3}}},
-            {"materials", {{"glass", {{"density", 2500}, {"diameter", 2e-3}}}}},
-            {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", count}, {"seed", 3}}}},
-            {"walls", "box"},
-            {"fluid",
-             {{"cells", {4, 2, 8}},
-              {"density", 1.2},
-              {"viscosity", 1.8e-5},
-              {"every", 5},
-              {"boundaries", {{"z_min", {{"type", "velocity_inlet"}, {"velocity", 1.5}}}, {"z_max", "pressure_outlet"}}}}},
-            {"effects",
-             {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}}}},
-              {"drag", {{"model", "beetstra"}}}}}};
+  json s = wbtest::coupled_scene(count);
+  s["time"] = {{"dt", 1e-5}, {"end", 4e-3}};
+  s["fluid"]["boundaries"]["z_min"]["velocity"] = 1.5;
+  s["effects"]["drag"] = {{"model", "beetstra"}};
   if (!shadow.is_null()) s["effects"]["shadow"] = shadow;
   return s;
 }
