@@ -8,12 +8,14 @@ record at the schedule's maximum into the ramp-up and ramp-down branches, and av
 in velocity bins on each branch (the spout fluctuates; the bin mean is the curve).
 
 U_ms is read on the ramp-down branch, the usual definition (Mathur & Epstein 1974): going
-down in velocity the bed spouts at a nearly constant pressure drop until the spout
-collapses, where dp jumps up to the packed-bed value. U_ms is the velocity of the largest
-rise of the binned dp between neighbouring bins going down, reported as the midpoint of
-the two bins (+- half a bin width); dp_spouting is the median bin above it. The jump is called clear when it exceeds
---min-jump-sigma times the scatter of dp within the bins above it; otherwise the result
-says clear = false (no collapse within the ramp, or too noisy to tell).
+down in velocity the bed spouts until the spout collapses; below that the bed is packed
+and its pressure drop falls with the velocity along the packed-bed line. The collapse is
+the peak of the decreasing-flow curve: U_ms is the upper edge of the velocity bin of the
+largest binned dp (the collapse lies above that bin's packed samples), +- half a bin
+width. jump = that peak minus the median bin above it (the spouting branch); the reading
+is called clear when the peak is not an end bin of the ramp and the jump exceeds
+--min-jump-sigma times the scatter of dp within the bins above it; otherwise clear =
+false (no collapse within the ramp, or too noisy to tell).
 
 Which patch: the ramped patch with the largest maximum velocity (the spout), or
 --face FACE --patch I. The velocity reported is that patch's superficial velocity.
@@ -106,25 +108,27 @@ def analyse(t, dp, ramp, bins, skip, min_jump_sigma):
     centres = 0.5 * (edges[:-1] + edges[1:])
     m_down, s_down, n_down = binned(v[down], dp[down], edges)
     m_up, _, _ = binned(v[up], dp[up], edges) if up.any() else (np.full(bins, np.nan), None, None)
-    # rise of dp from bin b+1 (faster) to bin b (slower): the collapse going down
-    rise = m_down[:-1] - m_down[1:]
-    valid = np.isfinite(rise)
-    if not valid.any():
+    # the spout collapses where the decreasing-flow curve peaks: below it the packed bed's
+    # dp falls with the velocity, above it the spouting bed's dp is lower (a plateau, or
+    # falling further as the jet's momentum lowers the static pressure near the inlet)
+    if not np.isfinite(m_down).any():
         fail("too few filled velocity bins on the ramp-down branch")
-    b = int(np.nanargmax(np.where(valid, rise, -np.inf)))
-    u_ms = float(edges[b + 1])  # the edge between the two bins = midpoint of their centres
-    above = s_down[b + 1:]
-    scatter = float(np.nanmean(above)) if np.isfinite(above).any() else 0.0
-    jump = float(rise[b])
-    clear = bool(jump > min_jump_sigma * scatter and jump > 0)
+    b = int(np.nanargmax(m_down))
+    u_ms = float(edges[b + 1])  # the collapse lies above the packed samples of the peak bin
+    above = m_down[b + 1:]
+    plateau = float(np.nanmedian(above)) if np.isfinite(above).any() else float("nan")
+    scatter = float(np.nanmean(s_down[b + 1:])) if np.isfinite(s_down[b + 1:]).any() else 0.0
+    jump = float(m_down[b] - plateau) if np.isfinite(plateau) else 0.0
+    interior = 0 < b < bins - 1  # a peak at either end: no collapse inside the ramp
+    clear = bool(interior and jump > min_jump_sigma * scatter and jump > 0)
     return {
         "U_ms": u_ms,
         "U_ms_uncertainty": float(0.5 * (edges[1] - edges[0])),
         "jump": jump,
         "scatter_above": scatter,
         "clear": clear,
-        "dp_spouting": float(np.nanmedian(m_down[b + 1:])),  # median: the bin at the jump can be mixed
-        "dp_below": float(m_down[b]),
+        "dp_spouting": plateau,
+        "dp_peak": float(m_down[b]),
         "t_peak": float(t_peak),
         "t_end": float(t_end),
         "samples_down": int(down.sum()),
@@ -191,8 +195,8 @@ def main():
         json.dump(res, f, indent=1)
     os.replace(tmp, os.path.join(out, "ums.json"))
     plot(os.path.join(out, "ums.png"), v, dp, up, down, res, res["patch"])
-    print(f"U_ms = {res['U_ms']:.4g} +- {res['U_ms_uncertainty']:.2g} m/s ({res['patch']}, jump {res['jump']:.4g} Pa, "
-          f"{'clear' if res['clear'] else 'NOT clear'}; spouting dp {res['dp_spouting']:.4g} Pa)")
+    print(f"U_ms = {res['U_ms']:.4g} +- {res['U_ms_uncertainty']:.2g} m/s ({res['patch']}, peak dp {res['dp_peak']:.4g} Pa, "
+          f"jump {res['jump']:.4g} Pa over the spouting branch's {res['dp_spouting']:.4g} Pa, {'clear' if res['clear'] else 'NOT clear'})")
 
 
 if __name__ == "__main__":
