@@ -1,6 +1,6 @@
 // Shared by the tests of the particle-based diagnostics (test_analysis_flow.cpp,
-// test_analysis_bed.cpp): a CSV reader for `name [unit]` headers, a model instance with
-// the checkpoint hooks, and a python runner for the tools.
+// test_analysis_bed.cpp): a CSV reader for `name [unit]` headers, ModelRun with the
+// checkpoint hooks, and a python runner for the tools.
 #pragma once
 
 #include "test_analysis_support.hpp"
@@ -44,66 +44,32 @@ struct Csv {
   }
 };
 
-// One model instance in its own folder, with access to the checkpoint hooks.
-class Diag {
+// ModelRun (test_analysis_support.hpp) with the final call and the checkpoint hooks.
+class Diag : public ModelRun {
  public:
-  Diag(const std::string &model, nlohmann::json params, const std::string &tag = "a") {
-    const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("wetbed_diag_" + model + "_" + tag + "_" +
-                                        std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    out_ = std::make_unique<wetbed::OutputDir>(dir_.string(), false);
-    const wetbed::LoadedModel *m = registry().find(model);
-    if (!m) throw std::runtime_error("model '" + model + "' not found");
-    inst_ = std::make_unique<wetbed::ModelInstance>(*m, with_defaults(*m->desc, params),
-                                                    out_->host());
-  }
-  ~Diag() {
-    inst_.reset();
-    out_.reset();
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  nlohmann::json analyze(const wb_state_view &v) {
-    const char *obs = nullptr;
-    wb_error err{};
-    if (inst_->desc().analyze(inst_->self(), &v, &obs, &err) != 0)
-      throw std::runtime_error(std::string("analyze failed: ") + err.message);
-    return obs ? nlohmann::json::parse(obs) : nlohmann::json();
-  }
-  std::string analyze_error(const wb_state_view &v) {
-    const char *obs = nullptr;
-    wb_error err{};
-    return inst_->desc().analyze(inst_->self(), &v, &obs, &err) != 0 ? err.message : "";
-  }
+  Diag(const std::string &model, nlohmann::json params, const std::string &tag = "a")
+      : ModelRun(model, std::move(params), "_" + tag) {}
   // the final call, then the files are published
   nlohmann::json finish(wb_state_view v) {
     v.final_call = 1;
     auto obs = analyze(v);
-    out_->flush();
+    out().flush();
     return obs;
   }
   std::string state() {
     const void *data = nullptr;
     size_t size = 0;
     wb_error err{};
-    if (!inst_->desc().get_state) throw std::runtime_error("model has no get_state");
-    if (inst_->desc().get_state(inst_->self(), &data, &size, &err) != 0)
-      throw std::runtime_error(err.message);
+    const wetbed::ModelInstance &m = instance();
+    if (!m.desc().get_state) throw std::runtime_error("model has no get_state");
+    if (m.desc().get_state(m.self(), &data, &size, &err) != 0) throw std::runtime_error(err.message);
     return std::string(static_cast<const char *>(data), size);
   }
   std::string restore(const std::string &s) {
     wb_error err{};
-    return inst_->desc().set_state(inst_->self(), s.data(), s.size(), &err) != 0 ? err.message
-                                                                                  : "";
+    const wetbed::ModelInstance &m = instance();
+    return m.desc().set_state(m.self(), s.data(), s.size(), &err) != 0 ? err.message : "";
   }
-  const fs::path &dir() const { return dir_; }
-  wetbed::OutputDir &out() { return *out_; }
-
- private:
-  fs::path dir_;
-  std::unique_ptr<wetbed::OutputDir> out_;
-  std::unique_ptr<wetbed::ModelInstance> inst_;
 };
 
 // Sets every particle's radius and mass (density rho) to the same values.
