@@ -8,7 +8,9 @@ Each --run names a finished `wetbed run` folder (a variant folder of
 configs/tang2017/single_spout_liquid.json, say) by its liquid content: dry, wet0.01,
 wet0.1 or wet1. Writes to --out (default docs/results/tang2017):
 
-  tang2017_<bed>.md     one table: each headline quantity, the paper's value where it
+  tang2017_<bed>.md     one table: each headline quantity (the bed height also from the
+                        averaged solids-fraction profile at thresholds 0.1, 0.05 and
+                        0.01, since the paper names none), the paper's value where it
                         gives one, ours per run, and the ratio ours/paper; then the
                         paper's trends (liquid lowers the mean pressure drop and the
                         circulation rate, raises the pressure-drop fluctuation and the
@@ -90,6 +92,24 @@ def bed_weight(run):
     return mass * G / area, removed
 
 
+PROFILE_THRESHOLDS = [0.1, 0.05, 0.01]
+
+
+def profile_height(run, threshold):
+    """Where bed_height_profile.csv (z, eps_s) last falls below `threshold` going up,
+    linear between the slab centres (the bed_height diagnostic's rule at another threshold)."""
+    h, c = read_csv(os.path.join(run, "bed_height_profile.csv"))
+    if h is None or len(c) < 2 or not c[0]:
+        return None
+    z, phi = c[0], c[1]
+    k = max((i for i, v in enumerate(phi) if v >= threshold), default=None)
+    if k is None:
+        return 0.0
+    if k + 1 >= len(z):
+        return z[-1]
+    return z[k] + (z[k + 1] - z[k]) * (phi[k] - threshold) / (phi[k] - phi[k + 1])
+
+
 def fmt(v, digits=4):
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return "–"
@@ -160,6 +180,18 @@ def main(argv):
                 ratio.append(f"{l} {ours[l] / p:.2f}")
         lines.append(f"| {name} | " + " | ".join(fmt(v) for v in ppr) + " | "
                      + " | ".join(fmt(ours[l]) for l in labels) + " | " + (", ".join(ratio) or "–") + " |")
+    # Tang's bed height reads the averaged solids-fraction profile (their Fig. 14) without
+    # naming a threshold: the height where it last falls below each of a few thresholds.
+    for th in PROFILE_THRESHOLDS:
+        ours = {l: profile_height(runs[l], th) for l in labels}
+        if all(v is None for v in ours.values()):
+            continue
+        ppr = [paper.get("bed_height", {}).get(l) for l in paper_labels]
+        ratio = [f"{l} {ours[l] / p:.2f}" for l, p in zip(paper_labels, ppr) if p and ours.get(l) is not None]
+        name = f"bed height, averaged profile below {th:g} [m]"
+        values[name] = ours
+        lines.append(f"| {name} | " + " | ".join(fmt(v) for v in ppr) + " | "
+                     + " | ".join(fmt(ours[l]) for l in labels) + " | " + (", ".join(ratio) or "–") + " |")
     weight = {l: bed_weight(runs[l]) for l in labels}
     lines.append(f"| bed weight / cross-section N m g / A [Pa] | "
                  + " | ".join("1390" if args.bed == "single" else "2780" for _ in paper_labels) + " | "
@@ -180,6 +212,7 @@ def main(argv):
             ("mean pressure drop falls with liquid", "mean pressure drop [Pa]", -1),
             ("pressure-drop fluctuation grows with liquid", "pressure-drop std [Pa]", +1),
             ("expanded bed height grows with liquid", "expanded bed height, mean of samples [m]", +1),
+            ("bed height (profile below 0.05) grows with liquid", "bed height, averaged profile below 0.05 [m]", +1),
             ("Lacey equilibrium falls with liquid", "Lacey index, equilibrium [1]", -1),
             ("circulation rate falls with liquid", "circulation rate (Eq. 26) [kg/s]", -1),
         ]

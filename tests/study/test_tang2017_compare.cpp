@@ -32,6 +32,10 @@ void write_run(const fs::path &dir, double mean_dp, double std_dp, double height
                           {"lacey_mixing", {{"equilibrium_M", lacey}}},
                           {"circulation_rate", {{"rate", rate}}}}}};
   std::ofstream(dir / "summary.json") << summary.dump();
+  // a profile falling linearly from 0.5 at z = 0 to 0 at z = 2 height
+  std::ofstream prof(dir / "bed_height_profile.csv");
+  prof << "z [m],eps_s [1]\n";
+  for (int k = 0; k <= 20; ++k) prof << 0.1 * height * k << "," << 0.5 * (1 - 0.05 * k) << "\n";
 }
 
 std::string python() {
@@ -63,6 +67,10 @@ TEST(Tang2017Compare, TableRatiosBedWeightAndTrends) {
   const double weight = 12000 * 2505 * M_PI * std::pow(0.003, 3) / 6 * 9.81 / (0.15 * 0.02);
   std::snprintf(want, sizeof want, "%.1f", weight);
   EXPECT_NE(row("bed weight").find(want), std::string::npos) << row("bed weight") << " want " << want;
+  // eps_s = 0.5 (1 - z / (2 height)) is 0.05 at z = 1.8 height
+  std::snprintf(want, sizeof want, "| %.4g | %.4g |", 1.8 * 0.20, 1.8 * 0.26);
+  EXPECT_NE(row("bed height, averaged profile below 0.05").find(want), std::string::npos)
+      << row("bed height, averaged profile below 0.05") << " want " << want;
   EXPECT_NE(row("mean pressure drop falls").find("-9.1% | yes"), std::string::npos) << md;
   EXPECT_NE(row("pressure-drop fluctuation grows").find("+50.0% | yes"), std::string::npos) << md;
   EXPECT_NE(row("Lacey equilibrium falls").find("+6.2% | no"), std::string::npos) << md;
