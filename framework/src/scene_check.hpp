@@ -105,5 +105,9 @@ std::optional<FluidScene> resolve_fluid(const Obj &root, Checker &c, const Scene
 json fluid_json(const FluidScene &f);
 // Gas Courant number of one gas step (every * dt) at the fastest prescribed gas speed.
 double fluid_cfl(const FluidScene &f, double dt);
+// Its limit: refused by the scene check and reported by the start-up time-step check
+// (simulation.cpp) unless time.allow_unstable. Measured on configs/demo/spout_demo.json
+// (README "Start-up time-step check").
+constexpr double kMaxGasCfl = 5.0;
 
 }  // namespace wetbed::detail

@@ -33,9 +33,9 @@ const std::vector<std::string> kModels = {"A", "B"};
 const std::vector<std::string> kLinearSolvers = {"cg", "bicgstab"};
 
 // Gas CFL of the coupling interval (max inlet speed * every * dt / smallest cell): above
-// 1 the semi-implicit convection loses accuracy (warning at run time); above this the
-// jet crosses several cells per gas step and no scheme represents it: refused.
-constexpr double kMaxCfl = 5.0;
+// kMaxGasCfl (scene_check.hpp) the jet crosses several cells per gas step: refused unless
+// time.allow_unstable (the start-up time-step check reports it as limit gas_cfl).
+constexpr double kMaxCfl = kMaxGasCfl;
 
 const char *axis_name(int k) { return k == 0 ? "x" : k == 1 ? "y" : "z"; }
 
@@ -424,12 +424,13 @@ class FluidResolver {
   void cfl(const Obj &fl, const FluidScene &f) {
     const CflParts cp = cfl_parts(f);
     const double c = cp.umax * f.every * s_.dt / cp.dxmin;
-    if (c > kMaxCfl) {
+    if (c > kMaxCfl && !s_.allow_unstable) {
       const double most = std::floor(kMaxCfl * cp.dxmin / (cp.umax * s_.dt));
       c_.error(fl.at("every"), fl.get("every"),
                "the gas step every*dt = " + num_text(f.every * s_.dt) + " s moves the fastest inlet gas (" +
                    num_text(cp.umax) + " m/s) " + num_text(c) + " cells (CFL > " + num_text(kMaxCfl) +
-                   "): allowed every <= " + num_text(std::max(most, 1.0)) + " at this dt and grid");
+                   "): allowed every <= " + num_text(std::max(most, 1.0)) +
+                   " at this dt and grid (or time.allow_unstable: true)");
     }
   }
 

@@ -573,15 +573,6 @@ class Resolver {
     if (auto k = c_.integer(c, "keep", {1, 1000})) cs.keep = static_cast<int>(*k);
     if (!every) return;
     cs.every = *every;
-    // The checkpoint does not hold the gas fields, the coupling forces or the liquid films
-    // yet: refuse rather than write checkpoints that would resume a different run.
-    if (s_.fluid || s_.cohesion) {
-      c_.error(o.at("checkpoint"), o.get("checkpoint"),
-               std::string("checkpoints do not yet save the ") +
-                   (s_.fluid ? "gas phase (fluid)" : "liquid films (effects.cohesion)") +
-                   "; remove 'checkpoint' from this scene (dry DEM scenes only for now)");
-      return;
-    }
     s_.checkpoint = cs;
   }
 

@@ -3,6 +3,7 @@
 #include <wetbed/insertion.hpp>
 #include <wetbed/simulation.hpp>
 
+#include "scene_check.hpp"
 #include "shadow.hpp"
 
 #include <omp.h>
@@ -223,7 +224,6 @@ Simulation::Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt
     s = std::make_unique<ThreadScratch>();
     s->reserve(hist_stride_, stages_.size());
   }
-  check_time_step();
   // the t = 0 samples see the pairs (and elastic energy) of this first evaluation
   for (const AnalysisStage &a : analysis_) want_pairs_in_view_ |= a.next <= 0.5 * dt_;
   if (scene.fluid) coupling_ = std::make_unique<coupling::Coupling>(scene, host, timers_, dt_);
@@ -231,16 +231,66 @@ Simulation::Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt
     shadow_ = std::make_unique<shadow::Shadow>(
         *scene.shadow, cohesion_stage_ >= 0 ? stages_[static_cast<std::size_t>(cohesion_stage_)].instance.get() : nullptr,
         host, timers_);
+  check_time_step();  // after the coupling: its time scales are limits too
   compute_forces();
   check_finite();
 }
 
 Simulation::~Simulation() = default;
 
+namespace {
+// Gas CFL of one gas step at which the check stops a run (detail::kMaxGasCfl, the scene
+// check's bound): the momentum predictor is implicit (upwind convection linearised about
+// the old velocity), so no CFL makes it unstable; the jet's transport is smeared and
+// lagged as the CFL grows. Measured on configs/demo/spout_demo.json by raising
+// fluid.every (README "Start-up time-step check").
+constexpr double kGasCflLimit = detail::kMaxGasCfl;
+
+// The coupling's entries of time_step.limits, each as dt_limit = time_scale / steps_wanted
+// for the DEM step (the gas steps every fluid.every DEM steps: dt_gas = every * dt):
+//   gas_cfl              dt_gas <= kGasCflLimit * dx_min / u_max (fastest prescribed gas
+//                        speed, superficial, against the smallest cell);
+//   particle_relaxation  dt_gas <= max_drag_relaxation * tau_p, tau_p = m_p / K at the
+//                        packed state (smallest particle, eps = max(0.4, min_eps), slip
+//                        u_max / eps: the shortest the scene can make). The drag is held on
+//                        the particle for a gas step, explicit in v_p in both coupling
+//                        modes; beyond this the max_drag_relaxation guard clips the drag.
+//   gas_relaxation       explicit coupling only: dt_gas <= tau_g = rho_g eps V_p / (phi K).
+//                        The explicit exchange multiplies a packed cell's slip by
+//                        1 - dt_gas (1/tau_g + 1/tau_p) per gas step (unstable past 2);
+//                        semi-implicit coupling makes the gas side implicit (factor
+//                        (1 - dt_gas/tau_p) / (1 + dt_gas/tau_g)) and lifts this limit.
+nlohmann::json coupling_limits(const Scene &scene, const coupling::Coupling &c, double dt) {
+  const FluidScene &f = *scene.fluid;
+  nlohmann::json limits = nlohmann::json::array();
+  auto add = [&](const char *model, double time_scale, double steps, const std::string &rule) {
+    if (!(time_scale > 0) || !std::isfinite(time_scale)) return;
+    limits.push_back({{"stage", "fluid"}, {"model", model}, {"time_scale", time_scale}, {"steps_wanted", steps},
+                      {"dt_limit", time_scale / steps}, {"rule", rule}});
+  };
+  const double cfl = detail::fluid_cfl(f, dt), every = static_cast<double>(f.every);
+  // time scale: the time the fastest gas takes to cross the smallest cell
+  if (cfl > 0)
+    add("gas_cfl", every * dt / cfl, every / kGasCflLimit,
+        "gas CFL u_max * every * dt / dx_min <= " + nlohmann::json(kGasCflLimit).dump() + " (now " +
+            nlohmann::json(cfl).dump() + "); lower fluid.every");
+  const nlohmann::json iv = c.summary().at("interval");
+  if (iv.contains("particle_relaxation_time"))
+    add("particle_relaxation", f.max_drag_relaxation * iv.at("particle_relaxation_time").get<double>(), every,
+        "every * dt <= max_drag_relaxation * tau_p (the particle relaxation time m_p/K at eps " +
+            iv.at("at").at("eps").dump() + "); lower fluid.every");
+  if (!f.semi_implicit && iv.contains("gas_relaxation_time"))
+    add("gas_relaxation", iv.at("gas_relaxation_time").get<double>(), every,
+        "explicit coupling: every * dt <= tau_g (the gas relaxation time of a packed cell); use "
+        "\"coupling\": \"semi_implicit\" or lower fluid.every");
+  return limits;
+}
+}  // namespace
+
 // The step limits of the loaded models, in the log and summary.json "time_step"; dt over
 // the smallest is an InputError (exit 2) unless the scene sets time.allow_unstable.
-// Every entry of "limits" has stage, model, time_scale, steps_wanted and dt_limit; other
-// time scales (gas CFL, particle relaxation time) append entries of the same form here.
+// Every entry of "limits" has stage, model, time_scale, steps_wanted and dt_limit; the
+// coupling's (coupling_limits) also say their rule.
 void Simulation::check_time_step() {
   double mmin = std::numeric_limits<double>::infinity(), rmin = mmin;
   for (std::size_t k = 0; k < p_.size(); ++k) {
@@ -262,6 +312,8 @@ void Simulation::check_time_step() {
                         {"steps_wanted", steps}, {"dt_limit", lim}});
     }
   }
+  if (coupling_)
+    for (auto &l : coupling_limits(scene_, *coupling_, dt_)) limits.push_back(std::move(l));
   dt_report_["limits"] = limits;
   const nlohmann::json *best = nullptr;
   for (const auto &l : limits)
@@ -278,6 +330,7 @@ void Simulation::check_time_step() {
     m << "time step " << dt_ << " s exceeds the step limit " << lim << " s of " << who
       << " (time scale " << (*best)["time_scale"].get<double>() << " s / "
       << (*best)["steps_wanted"].get<double>() << " steps) by " << dt_ / lim << "x";
+    if (best->contains("rule")) m << " [" << (*best)["rule"].get<std::string>() << "]";
     if (dt_ <= lim) {
       spdlog::info("time step {:.3g} s = {:.3f} of the limit {:.3g} s ({})", dt_, dt_ / lim, lim, who);
     } else if (scene_.allow_unstable) {

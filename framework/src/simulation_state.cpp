@@ -7,6 +7,12 @@
 // per-row pair counts they are balanced by, the analysis schedules and last observables,
 // each model's own state, and the stage timers. There is no random number generator in
 // the time loop (insertion draws its positions before step 0), so no RNG state.
+// Wet scenes add section "liquid" (the film column travels with the particle columns; the
+// bridge volumes are a pair-history slot): the initial and removed liquid and the bridge
+// counters. Bridge events are applied within the step that records them, so none is
+// pending at a checkpoint. Scenes with a fluid add section "fluid" (coupling_state.cpp)
+// and the drag model's own state, if it keeps one.
+#include <wetbed/coupling.hpp>
 #include <wetbed/errors.hpp>
 #include <wetbed/simulation.hpp>
 
@@ -104,6 +110,18 @@ ckpt::Sections Simulation::save_state(const nlohmann::json &outputs) {
     }
     s.add("kernel", w.take());
   }
+  if (wet_) {
+    ckpt::Writer w;
+    w.pod(liquid_initial_);
+    w.pod(liquid_removed_);
+    w.pod(bridges_formed_);
+    w.pod(bridges_ruptured_);
+    s.add("liquid", w.take());
+  }
+  if (coupling_) {
+    s.add("fluid", coupling_->save_state());
+    save_model(s, "drag", coupling_->drag_model());
+  }
   for (const PairStage &st : stages_) save_model(s, st.name, *st.instance);
   for (std::size_t k = 0; k < analysis_.size(); ++k)
     save_model(s, "analysis[" + std::to_string(k) + "]", *analysis_[k].instance);
@@ -179,6 +197,21 @@ void Simulation::load_state(const ckpt::Sections &s) {
       timers_.restore(static_cast<int>(t), e);
     }
     r.expect_done();
+  }
+  // a section of a subsystem this scene does not have (or the reverse) is another run's
+  if (static_cast<bool>(s.find("liquid")) != wet_ || static_cast<bool>(s.find("fluid")) != static_cast<bool>(coupling_))
+    throw ckpt::CheckpointError("the checkpoint's liquid/fluid sections do not match this scene's effects.cohesion/fluid");
+  if (wet_) {
+    ckpt::Reader r(s.at("liquid"), "liquid");
+    liquid_initial_ = r.pod<double>();
+    liquid_removed_ = r.pod<double>();
+    bridges_formed_ = r.pod<std::uint64_t>();
+    bridges_ruptured_ = r.pod<std::uint64_t>();
+    r.expect_done();
+  }
+  if (coupling_) {
+    coupling_->load_state(s.at("fluid"), p_.size());
+    load_model(s, "drag", coupling_->drag_model());
   }
   for (const PairStage &st : stages_) load_model(s, st.name, *st.instance);
   for (std::size_t k = 0; k < analysis_.size(); ++k)

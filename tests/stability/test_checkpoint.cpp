@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -49,18 +50,23 @@ json bed() {
               {{"model", "vtk"}, {"every", 0.015}}}}}}};
 }
 
-const fs::path &scene_file() {
-  static const fs::path p = [] {
-    const auto dir = wbtest::fresh_dir("ckpt_scene");
+// The scenes under test by name: "bed" (dry, above), "fluid", "wet" and "fluid_wet" (below).
+json scene_of(const std::string &name);
+
+const fs::path &scene_file(const std::string &name = "bed") {
+  static std::map<std::string, fs::path> files;
+  auto it = files.find(name);
+  if (it == files.end()) {
+    const auto dir = wbtest::fresh_dir("ckpt_scene_" + name);
     fs::create_directories(dir);
-    std::ofstream(dir / "bed.json") << bed().dump(2);
-    return dir / "bed.json";
-  }();
-  return p;
+    std::ofstream(dir / (name + ".json")) << scene_of(name).dump(2);
+    it = files.emplace(name, dir / (name + ".json")).first;
+  }
+  return it->second;
 }
 
-std::vector<std::string> run_args(const fs::path &out) {
-  return {"run", scene_file().string(), "--out", out.string(), "--quiet", "--threads", "2"};
+std::vector<std::string> run_args(const fs::path &out, const std::string &name = "bed") {
+  return {"run", scene_file(name).string(), "--out", out.string(), "--quiet", "--threads", "2"};
 }
 
 wbtest::CommandResult with_env(const std::string &var, const std::string &value,
@@ -99,16 +105,25 @@ void expect_same_outputs(const fs::path &a, const fs::path &b) {
   for (const char *k : {"observables", "steps", "simulated_time", "particles", "particles_initial",
                         "particles_removed", "neighbour_builds", "neighbour_pairs"})
     EXPECT_EQ(sa.at(k), sb.at(k)) << k;
+  // the gas counters and guard sums, the liquid budget and bridge counters
+  for (const char *k : {"fluid", "liquid"}) {
+    ASSERT_EQ(sa.contains(k), sb.contains(k)) << k;
+    if (sa.contains(k)) {
+      EXPECT_EQ(sa.at(k), sb.at(k)) << k;
+    }
+  }
 }
 
-const fs::path &reference() {
-  static const fs::path dir = [] {
-    const auto d = wbtest::fresh_dir("ckpt_reference");
-    const auto r = wbtest::run_wetbed(run_args(d));
+const fs::path &reference(const std::string &name = "bed") {
+  static std::map<std::string, fs::path> dirs;
+  auto it = dirs.find(name);
+  if (it == dirs.end()) {
+    const auto d = wbtest::fresh_dir("ckpt_reference_" + name);
+    const auto r = wbtest::run_wetbed(run_args(d, name));
     if (r.exit_code != 0) throw std::runtime_error("reference run failed:\n" + r.output);
-    return d;
-  }();
-  return dir;
+    it = dirs.emplace(name, d).first;
+  }
+  return it->second;
 }
 
 std::vector<fs::path> checkpoints(const fs::path &out) {
@@ -275,6 +290,179 @@ TEST(Checkpoint, ResumeWithoutCheckpointsOrArgumentsIsRefused) {
     ASSERT_EQ(e.issues().size(), 2u);
     EXPECT_EQ(e.issues()[0].path, "checkpoint.keeep");
     EXPECT_EQ(e.issues()[1].path, "checkpoint.every");
+  }
+}
+
+// ---- scenes with a gas and with liquid bridges ---------------------------------------
+
+// 351 beads on a loose lattice in a 40 x 10 mm column; a 25 m/s jet between two 0.5 m/s
+// sections lifts them. The gas steps on DEM steps 0, 4, 8, ...; a checkpoint after step
+// 500 is followed by three steps (501-503) on the drag and pressure forces held from step
+// 500, so those must travel. The gas diagnostics write CSV and .vtr files from the saved
+// fields.
+json fluid_scene() {
+  return {{"schema_version", 1},
+          {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.12}}}},
+          {"time", {{"dt", 2e-5}, {"end", 0.04}}},
+          {"neighbour", {{"sort_every", 300}}},
+          {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
+          {"particles", {{{"material", "glass"}, {"insert", "lattice"}, {"spacing", 3.05e-3}, {"jitter", 2e-5},
+                          {"seed", 5}, {"region", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.03}}}}}}},
+          {"walls", "box"},
+          {"checkpoint", {{"every", 0.01}, {"keep", 2}}},
+          {"fluid", {{"cells", {4, 1, 12}}, {"density", 1.2}, {"viscosity", 1.8e-5}, {"every", 4},
+                     {"void_fraction", "divided"},
+                     {"boundaries", {{"z_min", json::array({{{"x", {0, 0.015}}, {"velocity", 0.5}},
+                                                            {{"x", {0.015, 0.025}}, {"velocity", 25.0}},
+                                                            {{"x", {0.025, 0.04}}, {"velocity", 0.5}}})},
+                                     {"z_max", "pressure_outlet"}}}}},
+          {"effects",
+           {{"contact",
+             {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
+              {"tangential", {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3}}}}},
+            {"drag", {{"model", "beetstra"}}},
+            {"analysis",
+             {{{"model", "trajectory"}, {"every", 1e-3}, {"ids", {0, 100, 200}}},
+              {{"model", "energy"}, {"every", 5e-4}},
+              {{"model", "vtk"}, {"every", 0.015}},
+              {{"model", "pressure_drop"}, {"every", 2e-4}},
+              {{"model", "grid_vtk"}, {"every", 0.015}},
+              {{"model", "forces"}, {"every", 0.005}}}}}}};
+}
+
+// effects.cohesion of a law of plugins/cohesion, water-like, with lubrication
+json water(double fraction) {
+  return {{"model", "rabinovich"}, {"surface_tension", 0.0721}, {"contact_angle_deg", 30},
+          {"viscosity", 1e-3}, {"liquid", {{"fraction", fraction}}}};
+}
+
+// 250 wet beads poured into a box: bridges form and rupture between the checkpoints; the
+// films, the bridge volumes and the counters must travel.
+json wet_scene() {
+  return {{"schema_version", 1},
+          {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.02, 0.02, 0.04}}}},
+          {"time", {{"dt", 2e-5}, {"end", 0.05}}},
+          {"neighbour", {{"sort_every", 200}}},
+          {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
+          {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", 250}, {"seed", 3},
+                          {"velocity", {0.1, -0.2, -0.3}}}}},
+          {"walls", "box"},
+          {"checkpoint", {{"every", 0.0125}, {"keep", 2}}},
+          {"effects",
+           {{"contact",
+             {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
+              {"tangential", {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3}}}}},
+            {"cohesion", water(0.01)},
+            {"analysis",
+             {{{"model", "trajectory"}, {"every", 1e-3}, {"ids", {0, 7, 99}}},
+              {{"model", "energy"}, {"every", 5e-4}},
+              {{"model", "vtk"}, {"every", 0.02}},
+              {{"model", "bridges"}, {"every", 5e-4}}}}}}};
+}
+
+// The spout with wet beads: both subsystems' state in one checkpoint.
+json fluid_wet_scene() {
+  json s = fluid_scene();
+  s["effects"]["cohesion"] = water(0.001);
+  s["effects"]["analysis"].push_back({{"model", "bridges"}, {"every", 5e-4}});
+  return s;
+}
+
+// test_kernel_determinism's pour (seed 3, 4000 steps, energy diagnostic), with a
+// checkpoint every 1000 steps
+json pour() {
+  json s = bed();
+  s["time"]["end"] = 0.02;
+  s["checkpoint"] = {{"every", 0.005}, {"keep", 2}};
+  s["effects"]["analysis"] = {{{"model", "energy"}, {"every", 1e-3}}};
+  return s;
+}
+
+json scene_of(const std::string &name) {
+  if (name == "bed") return bed();
+  if (name == "pour") return pour();
+  if (name == "fluid") return fluid_scene();
+  if (name == "wet") return wet_scene();
+  if (name == "fluid_wet") return fluid_wet_scene();
+  throw std::runtime_error("no test scene " + name);
+}
+
+// Killed half-way through the second checkpoint write, resumed from the first: every
+// output file and summary.json's observables, gas counters and liquid budget are the
+// uninterrupted run's, byte for byte.
+void expect_kill_and_resume_identical(const std::string &name) {
+  const auto dir = wbtest::fresh_dir("ckpt_killed_" + name);
+  const auto r = with_env("WETBED_FAULT_CHECKPOINT_KILL", "2", run_args(dir, name));
+  ASSERT_EQ(r.exit_code, 137) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  ASSERT_EQ(checkpoints(dir).size(), 2u) << "one checkpoint and the torn temp file";
+  const auto again = resume(dir);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  expect_same_outputs(reference(name), dir);
+}
+
+TEST(Checkpoint, FluidSceneKilledDuringAWriteResumesBitwiseIdentical) {
+  expect_kill_and_resume_identical("fluid");
+  // the run really coupled: gas steps, a spout, drag on the particles
+  const json s = wbtest::read_json(reference("fluid") / "summary.json");
+  EXPECT_GE(s.at("fluid").at("gas_steps").get<int>(), 500) << s.dump();
+}
+
+TEST(Checkpoint, WetSceneKilledDuringAWriteResumesBitwiseIdentical) {
+  expect_kill_and_resume_identical("wet");
+  const json s = wbtest::read_json(reference("wet") / "summary.json");
+  EXPECT_GT(s.at("liquid").at("bridges_formed").get<int>(), 100) << s.dump();
+  EXPECT_GT(s.at("liquid").at("bridges_ruptured").get<int>(), 10) << s.dump();
+}
+
+TEST(Checkpoint, FluidAndWetSceneKilledDuringAWriteResumesBitwiseIdentical) {
+  expect_kill_and_resume_identical("fluid_wet");
+  const json s = wbtest::read_json(reference("fluid_wet") / "summary.json");
+  EXPECT_GE(s.at("fluid").at("gas_steps").get<int>(), 500) << s.dump();
+  EXPECT_GT(s.at("liquid").at("bridges_formed").get<int>(), 10) << s.dump();
+}
+
+// A checkpoint of a wet scene does not resume a dry one (and the reverse): the sections
+// of the missing subsystem are named.
+TEST(Checkpoint, SectionsOfAnotherSubsystemAreRefused) {
+  const auto dir = wbtest::fresh_dir("ckpt_swap");
+  const auto r = with_env("WETBED_FAULT_CHECKPOINT_KILL", "2", run_args(dir, "wet"));
+  ASSERT_EQ(r.exit_code, 137) << r.output;
+  const fs::path file = checkpoints(dir).front();
+  ckpt::Sections s = ckpt::decode(wbtest::read_text(file));
+  std::erase_if(s.items, [](const auto &it) { return it.first == "liquid"; });
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << ckpt::encode(s);
+  const auto refused = resume(dir);
+  EXPECT_NE(refused.exit_code, 0) << refused.output;
+  EXPECT_NE(refused.output.find("liquid/fluid sections"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+}
+
+// Resumed with one thread where the checkpoint had two (half-way through the pour of
+// test_kernel_determinism): a warning says the result agrees to round-off only, and it
+// does, within that test's 1-vs-2-thread tolerance (1e-9 of the initial energy), against
+// the uninterrupted run with two threads and the one with one.
+TEST(Checkpoint, ResumeWithAnotherThreadCountWarnsAndAgreesToRoundOff) {
+  const auto dir = wbtest::fresh_dir("ckpt_threads");
+  const auto r = with_env("WETBED_FAULT_CHECKPOINT_KILL", "3", run_args(dir, "pour"));
+  ASSERT_EQ(r.exit_code, 137) << r.output;
+  const auto again = resume(dir, {"--threads", "1"});
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("resuming with 1 thread range(s) where the checkpoint had 2"), std::string::npos)
+      << again.output;
+  const auto one = wbtest::fresh_dir("ckpt_threads_one");
+  auto args = run_args(one, "pour");
+  args.back() = "1";
+  ASSERT_EQ(wbtest::run_wetbed(args).exit_code, 0);
+  const json b = wbtest::read_json(dir / "summary.json").at("observables").at("energy");
+  for (const fs::path &ref : {reference("pour"), one}) {
+    const json a = wbtest::read_json(ref / "summary.json").at("observables").at("energy");
+    const double scale = std::abs(a.at("initial_total").get<double>());
+    for (const char *k : {"initial_total", "final_total", "final_dissipated"}) {
+      const double x = a.at(k).get<double>(), y = b.at(k).get<double>();
+      EXPECT_NEAR(x, y, 1e-9 * scale) << k << " against " << ref;
+      std::printf("  %s: uninterrupted %.17g, resumed with 1 thread %.17g\n", k, x, y);
+    }
   }
 }
 

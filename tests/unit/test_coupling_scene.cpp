@@ -128,12 +128,6 @@ TEST(CouplingScene, DragAndFluidNeedEachOther) {
   EXPECT_TRUE(has_issue(issues_of(with("/effects/drag/mode", "linear")), "effects.drag.mode", {"constant"}));
 }
 
-// Checkpoints do not hold the gas state yet: a fluid scene asking for them is refused.
-TEST(CouplingScene, CheckpointRefusedWithAFluid) {
-  EXPECT_TRUE(has_issue(issues_of(with("/checkpoint", json{{"every", 0.01}})), "checkpoint",
-                        {"do not yet save the gas phase"}));
-}
-
 // Absence is the switch: no fluid, no grid, no coupling stage in the timing table.
 TEST(CouplingScene, NoFluidNoGrid) {
   json s = wbtest::coupled_scene(20);

@@ -244,20 +244,6 @@ const wetbed::PluginRegistry &registry_without_cohesion() {
 // A dry scene: no liquid column, the old neighbour range, and the same trajectory bit
 // for bit whether the cohesion libraries (plugins/cohesion and the test law) are loaded
 // or not.
-// Checkpoints do not hold the liquid films yet: a wet scene asking for them is refused.
-TEST(WetKernel, CheckpointRefusedWithCohesion) {
-  json s = pair_scene(2e-4, 0.5);
-  s["checkpoint"] = {{"every", 1e-4}};
-  try {
-    (void)wbwet::resolve(s);
-    ADD_FAILURE() << "a wet scene with checkpoints was accepted";
-  } catch (const wetbed::InputError &e) {
-    ASSERT_EQ(e.issues().size(), 1u);
-    EXPECT_EQ(e.issues()[0].path, "checkpoint");
-    EXPECT_NE(std::string(e.what()).find("liquid films"), std::string::npos) << e.what();
-  }
-}
-
 TEST(WetKernel, DrySceneUnchangedWithCohesionLibraryPresent) {
   json dry = pile_scene(0.04);
   dry["effects"].erase("cohesion");

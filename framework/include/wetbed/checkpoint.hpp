@@ -16,9 +16,14 @@
 //               ParticleStore::columns and travels without further work)
 //   neighbours  both pair lists with all history slots, pair constants, reference positions
 //   kernel      step counters, analysis schedules, accumulators, thread ranges, timers
+//   liquid      wet scenes: initial and removed liquid, bridges formed and ruptured (the
+//               film column is a particle column, the bridge volumes a history slot)
+//   fluid       scenes with a fluid: the gas solver, the coupling's held forces, cell
+//               fields, guard counts and summary sums (coupling_state.cpp)
 //   model.PATH  a model's own state (wb_model_desc get_state/set_state), when it has one
-// Other parts of the kernel (the gas solver, say) add sections of their own in
-// Simulation::save_state / load_state; a missing section is an error on resume.
+//               (model.drag: the drag closure's)
+// Other parts of the kernel add sections of their own in Simulation::save_state /
+// load_state; a missing section is an error on resume.
 #pragma once
 
 #include <cstdint>

@@ -36,6 +36,11 @@
 #include <span>
 #include <vector>
 
+namespace wetbed::ckpt {
+class Writer;
+class Reader;
+}  // namespace wetbed::ckpt
+
 namespace wetbed::coupling {
 
 // The gas grid: cell (ix, iy, iz) spans lo + (ix, iy, iz) * dx, index ix + nx (iy + ny iz).
@@ -165,6 +170,11 @@ class Exchange {
   // After exchange(): the batches the closure saw, rebuilt and evaluated again by the
   // driving closure (same inputs, same f_hat), each handed to `obs`.
   void observe_batches(const ParticleStore &p, double dt_gas, BatchObserver &obs);
+  // Checkpoints (coupling_state.cpp): the per-particle arrays kept between gas steps, the
+  // cell fields and the guard counts. load_state checks the particle and cell counts.
+  void save_state(ckpt::Writer &w) const;
+  void load_state(ckpt::Reader &r, std::size_t particles);
+  const ModelInstance &drag_model() const { return *drag_; }
 
  private:
   void closure(const ParticleStore &p, double dt_gas);
@@ -204,6 +214,11 @@ class Coupling {
   nlohmann::json summary() const;
   const gas::GasSolver &gas() const { return *solver_; }
   const Exchange &exchange() const { return ex_; }
+  // Checkpoints (coupling_state.cpp): the gas solver's state, the exchange's and the run
+  // counters of summary.json "fluid", as one byte string.
+  std::string save_state() const;
+  void load_state(const std::string &bytes, std::size_t particles);
+  const ModelInstance &drag_model() const { return ex_.drag_model(); }
 
  private:
   void check_interval(const Scene &scene);
