@@ -285,7 +285,9 @@ def plots(args, runs, labels):
         fig.savefig(pre + fname, dpi=110)
         plt.close(fig)
 
-    overlay("pressure_drop.csv", 0, 1, "_pressure_drop.png", "t [s]", "pressure drop [Pa]")
+    # t >= 0.1 s: the impulsive start (tens of kPa in the first steps) would flatten the rest
+    overlay("pressure_drop.csv", 0, 1, "_pressure_drop.png", "t [s] (from 0.1 s)", "pressure drop [Pa]",
+            select=lambda h, c, k: c[0][k] >= 0.1)
     overlay("pressure_drop_spectrum.csv", 0, 1, "_spectrum.png", "f [Hz]", "PSD [Pa²/Hz]", logy=True,
             select=lambda h, c, k: 0 < c[0][k] <= 20)
     overlay("bed_height_profile.csv", 0, 1, "_bed_profile.png", "z [m]", "solids fraction [1]")
