@@ -2,7 +2,10 @@
 #include "analysis.hpp"
 
 #include <cstdio>
+#include <optional>
+#include <utility>
 #include <string>
+#include <vector>
 
 namespace wetbed::analysis {
 namespace {
@@ -18,12 +21,18 @@ const char kDoc[] =
     "(particles advanced, summed over steps) when the run reports it, otherwise N x steps "
     "at the end; particle-steps/s divides it by the run's wall time (by the stage sum when "
     "no wall time is reported). Observables: total_seconds (sum of stage seconds), "
-    "largest_stage and largest_share (its share, 0..1), particle_steps_per_second.";
+    "largest_stage and largest_share (its share, 0..1), particle_steps_per_second. With "
+    "window = true the figures cover only the run from the first call (the host's 'start', "
+    "e.g. a settled state) to the end: stage calls, items and seconds, steps, simulated "
+    "and wall time are differences of the host's cumulative counters.";
 
 const wb_param kParams[] = {
     wb::sdk::text("prefix", "\"timing\"",
                   "Path below the run's output folder, without extension, of the .csv and "
                   ".md files."),
+    wb::sdk::flag("window", "false",
+                  "true: time only the window from the first call (the host's 'start') to "
+                  "the end of the run, so a start-up transient is left out."),
 };
 
 std::string csv_field(const std::string &s) {
@@ -47,14 +56,38 @@ std::string fmt(const char *f, double v) {
 
 class Timing {
  public:
-  Timing(const wb::sdk::Params &p, const wb_host *host) : host_(host), prefix_(p.text("prefix")) {
+  Timing(const wb::sdk::Params &p, const wb_host *host)
+      : host_(host), prefix_(p.text("prefix")), window_(p.flag("window")) {
     check_relative("timing", "prefix", prefix_);
   }
 
-  const char *analyze(const wb_state_view &v) {
-    if (!v.final_call) return nullptr;
-    if (v.n_timings > 0 && !v.timings)
+  const char *analyze(const wb_state_view &in) {
+    if (in.n_timings > 0 && !in.timings)
       throw wb::sdk::Failure("timing: the state view has no 'timings' array");
+    if (window_ && !in.final_call && !base_) {  // the window opens here
+      base_ = Snapshot{in.step, in.time, in.wall_seconds, {}};
+      for (size_t k = 0; k < in.n_timings; ++k)
+        base_->timings.push_back({in.timings[k].name ? in.timings[k].name : "", in.timings[k]});
+      return nullptr;
+    }
+    if (!in.final_call) return nullptr;
+    // the figures below read v: the whole run, or the window's differences
+    wb_state_view v = in;
+    std::vector<wb_stage_timing> diff;
+    if (base_) {
+      diff.assign(in.timings, in.timings + in.n_timings);
+      for (wb_stage_timing &t : diff)
+        for (const auto &[name, b] : base_->timings)
+          if (t.name && name == t.name) {
+            t.calls -= b.calls;
+            t.items -= b.items;
+            t.seconds -= b.seconds;
+          }
+      v.timings = diff.data();
+      v.step = in.step - base_->step;
+      v.time = in.time - base_->time;
+      v.wall_seconds = in.wall_seconds - base_->wall_seconds;
+    }
 
     double total = 0;
     size_t largest = 0;
@@ -97,6 +130,7 @@ class Timing {
     }
     md += "| **total** | " + std::to_string(calls_sum) + " | " + std::to_string(items_sum) +
           " | " + fmt("%.6g", total) + " | " + (total > 0 ? "100.0 %" : "-") + " | - |\n\n";
+    if (base_) md += "Window from t = " + fmt("%.6g", base_->time) + " s to the end.\n\n";
     md += "Simulated time " + fmt("%.6g", v.time) + " s in " + std::to_string(v.step) +
           " steps; wall time " + fmt("%.6g", wall) + " s.\n\n";
     md += "Particle-steps: " + fmt("%.6g", particle_steps) + " (" + ps_source + "); " +
@@ -116,8 +150,15 @@ class Timing {
   }
 
  private:
+  struct Snapshot {  // the host's cumulative counters when the window opened
+    uint64_t step;
+    double time, wall_seconds;
+    std::vector<std::pair<std::string, wb_stage_timing>> timings;  // by name (a stage may be added later)
+  };
   const wb_host *host_;
   std::string prefix_;
+  bool window_;
+  std::optional<Snapshot> base_;
   std::string observables_;
 };
 

@@ -108,3 +108,31 @@ TEST(AnalysisTiming, NoStagesStillWritesAnEmptyTable) {
   EXPECT_EQ(obs.at("largest_share").get<double>(), 0.0);
   EXPECT_EQ(lines(slurp(run.dir() / "timing.csv")).size(), 1u);
 }
+
+TEST(AnalysisTiming, WindowSubtractsTheCountersOfTheFirstCall) {
+  State s(5);
+  s.timings = {{"neighbour", 10, 1000, 0.25}, {"integrate", 100, 500, 0.5}};
+  s.v.step = 100, s.v.time = 1.0;
+  s.v.wall_seconds = 2.0;
+  ModelRun run("timing", {{"window", true}});
+  EXPECT_TRUE(run.analyze(s.sync()).is_null());  // the window opens: nothing written
+  EXPECT_FALSE(fs::exists(run.dir() / "timing.csv"));
+
+  // a stage that first ran inside the window is counted whole
+  s.timings = {{"neighbour", 14, 1400, 0.75}, {"integrate", 140, 700, 1.0}, {"gas.solve", 8, 80, 0.25}};
+  s.v.step = 140, s.v.time = 1.5;
+  s.v.wall_seconds = 3.0;
+  s.v.final_call = 1;
+  const auto obs = run.analyze(s.sync());
+  const double total = 0.5 + 0.5 + 0.25;
+  EXPECT_DOUBLE_EQ(obs.at("total_seconds").get<double>(), total);
+  EXPECT_DOUBLE_EQ(obs.at("particle_steps_per_second").get<double>(), 200 / 1.0);
+  const auto csv = lines(slurp(run.dir() / "timing.csv"));
+  ASSERT_EQ(csv.size(), 4u);
+  EXPECT_EQ(csv[1], "neighbour,4,400,0.5,0.40000000000000002,1250000");
+  EXPECT_EQ(split(csv[2])[1], "40");
+  EXPECT_EQ(split(csv[3])[2], "80");
+  const std::string md = slurp(run.dir() / "timing.md");
+  EXPECT_NE(md.find("Window from t = 1 s"), std::string::npos) << md;
+  EXPECT_NE(md.find("0.5 s in 40 steps"), std::string::npos) << md;
+}

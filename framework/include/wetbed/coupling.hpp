@@ -79,6 +79,9 @@ class Kernel {
   void distribute(std::span<const double> q, std::span<double> out) const;
   // Particle values from a cell field: q_p = sum_c w_pc f_c (the field diffused first).
   void interpolate(std::span<const double> field, std::span<double> q) const;
+  // Up to 8 fields in one pass over the weights (out[k] from fields[k]), bitwise the same
+  // as one interpolate per field.
+  void interpolate_fields(std::span<const std::span<const double>> fields, std::span<const std::span<double>> out) const;
   const Grid &grid() const { return g_; }
   std::size_t entries() const { return cell_.size(); }  // weights stored
   int diffusion_steps() const { return steps_; }
@@ -87,7 +90,22 @@ class Kernel {
   std::span<const double> weights_of(std::size_t a) const;
 
  private:
-  void axis_weights(int axis, double x, double r, std::vector<int> &idx, std::vector<double> &w) const;
+  // One axis's cells and weights: inline storage for the usual few cells, so that the
+  // per-particle build allocates nothing.
+  struct AxisWeights {
+    static constexpr int kInline = 8;
+    int n = 0;
+    int *idx = nullptr;
+    double *w = nullptr;
+    std::array<int, kInline> idx_inline{};
+    std::array<double, kInline> w_inline{};
+    std::vector<int> idx_wide;
+    std::vector<double> w_wide;
+    void resize(int m);
+  };
+  void axis_weights(int axis, double x, double r, AxisWeights &out) const;
+  void build_range(const ParticleStore &p, std::size_t b, std::size_t e, std::vector<std::uint32_t> &cell,
+                   std::vector<double> &w, std::uint32_t *end) const;
   void diffuse(std::span<double> f) const;
   Grid g_;
   FluidScene::VoidScheme scheme_;
@@ -97,6 +115,8 @@ class Kernel {
   std::array<double, 3> alpha_{};  // per step and axis: D dt / dx^2
   std::vector<std::uint32_t> start_, cell_;
   std::vector<double> w_;
+  std::vector<std::vector<std::uint32_t>> part_cell_;  // build: per-thread buffers, kept
+  std::vector<std::vector<double>> part_w_;
   mutable std::vector<double> tmp_;
 };
 

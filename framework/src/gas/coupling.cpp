@@ -14,6 +14,8 @@ namespace wetbed::coupling {
 
 namespace {
 constexpr std::size_t kDragBatch = 1024;  // particles per closure call
+// Below this many particles the per-particle loops stay on one thread (as the pair pass).
+constexpr std::size_t kParallelMinParticles = 8192;
 constexpr double kPi = std::numbers::pi;
 
 double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
@@ -76,67 +78,97 @@ std::span<const double> Exchange::void_fraction(const ParticleStore &p) {
 }
 
 // The closure on every particle: coef_ = K (model B: K / eps_p), clipped by the guard.
+// Batches run in parallel (the ABI allows concurrent calls on disjoint batches), each in
+// its own slice of the batch buffers; the guard counts are summed per batch and then in
+// batch order, and the first failing batch's error is thrown, so the result and the
+// message do not depend on the thread count.
 void Exchange::closure(const ParticleStore &p, double dt_gas) {
   ScopedTimer tm(timers_, t_drag_, p.size());
   const std::size_t n = p.size();
   coef_.resize(n);
-  b_index_.resize(kDragBatch);
-  for (auto *v : {&b_diam_, &b_eps_, &b_slip_, &b_re_, &b_fhat_}) v->resize(kDragBatch);
+  b_index_.resize(n);
+  for (auto *v : {&b_diam_, &b_eps_, &b_slip_, &b_re_, &b_fhat_}) v->resize(n);
   const bool model_b = f_.gas.model == 'B';
   const double relax = f_.max_drag_relaxation;
-  for (std::size_t b0 = 0; b0 < n; b0 += kDragBatch) {
-    const std::size_t m = std::min(kDragBatch, n - b0);
-    driving_batch(p, b0, m, dt_gas);
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::size_t a = b0 + q;
-      const double fh = b_fhat_[q];
+  const auto nb = static_cast<std::ptrdiff_t>((n + kDragBatch - 1) / kDragBatch);
+  struct BatchOutcome {
+    GuardCounts guards;
+    std::string error;  // empty: fine
+    bool non_finite = false;
+  };
+  std::vector<BatchOutcome> outcome(static_cast<std::size_t>(nb));
+#pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMinParticles)
+  for (std::ptrdiff_t ib = 0; ib < nb; ++ib) {
+    const std::size_t b0 = static_cast<std::size_t>(ib) * kDragBatch, m = std::min(kDragBatch, n - b0);
+    BatchOutcome &out = outcome[static_cast<std::size_t>(ib)];
+    try {
+      driving_batch(p, b0, m, dt_gas);
+    } catch (const std::exception &e) {
+      out.error = e.what();
+      continue;
+    }
+    GuardCounts &g = out.guards;
+    for (std::size_t a = b0; a < b0 + m; ++a) {
+      const double fh = b_fhat_[a];
       if (!std::isfinite(fh) || fh < 0) {
         std::ostringstream msg;
         msg << "drag model " << drag_->label() << " returned f_hat = " << fh << " for particle id " << p.id[a]
-            << " at (" << p.x[a] << ", " << p.y[a] << ", " << p.z[a] << ") m: eps = " << b_eps_[q]
-            << ", slip = " << b_slip_[q] << " m/s, Re = " << b_re_[q] << " (f_hat must be finite and >= 0)";
-        throw NonFiniteError(msg.str());
+            << " at (" << p.x[a] << ", " << p.y[a] << ", " << p.z[a] << ") m: eps = " << b_eps_[a]
+            << ", slip = " << b_slip_[a] << " m/s, Re = " << b_re_[a] << " (f_hat must be finite and >= 0)";
+        out.error = msg.str();
+        out.non_finite = true;
+        break;
       }
-      double k = 3.0 * kPi * mu_g_ * b_diam_[q] * b_eps_[q] * fh;
-      if (model_b) k /= b_eps_[q];
+      double k = 3.0 * kPi * mu_g_ * b_diam_[a] * b_eps_[a] * fh;
+      if (model_b) k /= b_eps_[a];
       // guard: the force is held for a gas step; K dt_gas / m beyond `relax` would
       // overshoot the particle's relaxation towards the gas velocity
       const double kmax = relax * p.mass[a] / dt_gas;
       if (k > kmax) {
-        ++guards_.drag_clipped;
-        guards_.drag_force_removed += (k - kmax) * b_slip_[q];
-        guards_.drag_max_fraction = std::max(guards_.drag_max_fraction, 1.0 - kmax / k);
+        ++g.drag_clipped;
+        g.drag_force_removed += (k - kmax) * b_slip_[a];
+        g.drag_max_fraction = std::max(g.drag_max_fraction, 1.0 - kmax / k);
         k = kmax;
       }
       coef_[a] = k;
     }
   }
+  for (const BatchOutcome &o : outcome) {
+    if (!o.error.empty()) {
+      if (o.non_finite) throw NonFiniteError(o.error);
+      throw PluginError(o.error);
+    }
+    guards_.drag_clipped += o.guards.drag_clipped;
+    guards_.drag_force_removed += o.guards.drag_force_removed;
+    guards_.drag_max_fraction = std::max(guards_.drag_max_fraction, o.guards.drag_max_fraction);
+  }
 }
 
+// Fills the slice [b0, b0 + m) of the batch buffers (sized for every particle, so that
+// batches can run concurrently) and calls the driving closure on it.
 wb_particle_batch Exchange::driving_batch(const ParticleStore &p, std::size_t b0, std::size_t m, double dt_gas) {
-  for (std::size_t q = 0; q < m; ++q) {
-    const std::size_t a = b0 + q;
+  for (std::size_t a = b0; a < b0 + m; ++a) {
     const double wx = ux_p_[a] - p.vx[a], wy = uy_p_[a] - p.vy[a], wz = uz_p_[a] - p.vz[a];
     const double w = std::sqrt(wx * wx + wy * wy + wz * wz);
     const double d = 2.0 * p.radius[a];
-    b_index_[q] = static_cast<std::uint32_t>(a);
-    b_diam_[q] = d;
-    b_eps_[q] = eps_p_[a];
-    b_slip_[q] = w;
-    b_re_[q] = rho_g_ * eps_p_[a] * d * w / mu_g_;
-    b_fhat_[q] = 0;
+    b_index_[a] = static_cast<std::uint32_t>(a);
+    b_diam_[a] = d;
+    b_eps_[a] = eps_p_[a];
+    b_slip_[a] = w;
+    b_re_[a] = rho_g_ * eps_p_[a] * d * w / mu_g_;
+    b_fhat_[a] = 0;
   }
   wb_particle_batch batch{};
   batch.n = m;
   batch.dt = dt_gas;
   batch.gas_density = rho_g_;
   batch.gas_viscosity = mu_g_;
-  batch.index = b_index_.data();
-  batch.diameter = b_diam_.data();
-  batch.eps = b_eps_.data();
-  batch.slip = b_slip_.data();
-  batch.re = b_re_.data();
-  batch.f_hat = b_fhat_.data();
+  batch.index = b_index_.data() + b0;
+  batch.diameter = b_diam_.data() + b0;
+  batch.eps = b_eps_.data() + b0;
+  batch.slip = b_slip_.data() + b0;
+  batch.re = b_re_.data() + b0;
+  batch.f_hat = b_fhat_.data() + b0;
   wb_error err{};
   if (drag_->desc().compute_particles(drag_->self(), &batch, &err) != 0)
     throw PluginError("drag model " + drag_->label() + " reported an error: " + err.message);
@@ -146,6 +178,8 @@ wb_particle_batch Exchange::driving_batch(const ParticleStore &p, std::size_t b0
 void Exchange::observe_batches(const ParticleStore &p, double dt_gas, BatchObserver &obs) {
   ScopedTimer tm(timers_, obs.timer(), p.size());
   const std::size_t n = p.size();
+  b_index_.resize(n);
+  for (auto *v : {&b_diam_, &b_eps_, &b_slip_, &b_re_, &b_fhat_}) v->resize(n);
   for (std::size_t b0 = 0; b0 < n; b0 += kDragBatch) {
     const std::size_t m = std::min(kDragBatch, n - b0);
     obs.observe(driving_batch(p, b0, m, dt_gas));
@@ -177,9 +211,9 @@ void Exchange::exchange(const ParticleStore &p, const GasFields &before, double 
   for (auto *v : {&ux_p_, &uy_p_, &uz_p_, &dfx_, &dfy_, &dfz_, &pfx_, &pfy_, &pfz_}) v->resize(n);
   {
     ScopedTimer tm(timers_, t_interp_, n);
-    kernel_.interpolate(before.ux, ux_p_);
-    kernel_.interpolate(before.uy, uy_p_);
-    kernel_.interpolate(before.uz, uz_p_);
+    const std::span<const double> in[3] = {before.ux, before.uy, before.uz};
+    const std::span<double> out[3] = {ux_p_, uy_p_, uz_p_};
+    kernel_.interpolate_fields(in, out);
   }
   closure(p, dt_gas);
   ScopedTimer tm(timers_, t_dist_, n);
@@ -224,19 +258,26 @@ void Exchange::forces(const ParticleStore &p, const GasFields &after) {
   const bool model_b = f_.gas.model == 'B';
   {
     ScopedTimer tm(timers_, t_interp_, n);
+    // one pass for the new gas velocity (semi-implicit) and grad p (model A, q_ as
+    // scratch for the three components)
+    std::vector<std::span<const double>> in;
+    std::vector<std::span<double>> out;
     if (f_.semi_implicit) {
-      kernel_.interpolate(after.ux, ux_p_);
-      kernel_.interpolate(after.uy, uy_p_);
-      kernel_.interpolate(after.uz, uz_p_);
+      in.insert(in.end(), {after.ux, after.uy, after.uz});
+      out.insert(out.end(), {ux_p_, uy_p_, uz_p_});
     }
-    if (!model_b) {  // model A: -V_p grad p on the particle (q_ as scratch)
-      q_.resize(n);
-      std::vector<double> *out[3] = {&pfx_, &pfy_, &pfz_};
-      const std::span<const double> grad[3] = {after.dpdx, after.dpdy, after.dpdz};
+    if (!model_b) {  // model A: -V_p grad p on the particle
+      q_.resize(3 * n);
+      in.insert(in.end(), {after.dpdx, after.dpdy, after.dpdz});
+      for (std::size_t d = 0; d < 3; ++d) out.emplace_back(q_.data() + d * n, n);
+    }
+    kernel_.interpolate_fields(in, out);
+    if (!model_b) {
+      std::vector<double> *force[3] = {&pfx_, &pfy_, &pfz_};
       for (std::size_t d = 0; d < 3; ++d) {
-        kernel_.interpolate(grad[d], q_);
-        std::vector<double> &o = *out[d];
-        for (std::size_t a = 0; a < n; ++a) o[a] = -vol_[a] * q_[a];
+        std::vector<double> &o = *force[d];
+        const double *g = q_.data() + d * n;
+        for (std::size_t a = 0; a < n; ++a) o[a] = -vol_[a] * g[a];
       }
     } else {
       std::fill(pfx_.begin(), pfx_.end(), 0.0);

@@ -31,8 +31,11 @@
 
 #include <wetbed/errors.hpp>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <sstream>
 
 namespace wetbed::gas {
@@ -85,9 +88,25 @@ StepReport GasSolver::Impl::advance(double dt) {
   for (const BoundaryFace &f : bf)
     for (double v : f.inflow) velocity_scale = std::max(velocity_scale, v / eps_min);
   velocity_scale = std::max(velocity_scale, std::hypot(s.gravity[0], s.gravity[1], s.gravity[2]) * dt);
+  // The three components are independent (own matrix, solver and right-hand side, shared
+  // inputs read only): they run concurrently, each with its own report, combined in
+  // component order (the same result on any number of threads).
+  std::array<StepReport, 3> part;
+  std::array<std::exception_ptr, 3> failure;
+#pragma omp parallel for schedule(static, 1) num_threads(std::min(3, omp_get_max_threads()))
   for (int a = 0; a < 3; ++a) {
-    assemble_momentum(a, dt);
-    solve_momentum(a, rep);
+    try {
+      assemble_momentum(a, dt);
+      solve_momentum(a, part[std::size_t(a)]);
+    } catch (...) {
+      failure[std::size_t(a)] = std::current_exception();
+    }
+  }
+  for (const std::exception_ptr &f : failure)
+    if (f) std::rethrow_exception(f);
+  for (const StepReport &r : part) {
+    rep.momentum_iterations += r.momentum_iterations;
+    rep.momentum_residual = std::max(rep.momentum_residual, r.momentum_residual);
   }
   project(dt, rep);
   eps_old = eps;
