@@ -260,10 +260,10 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
     if (carry) {
       const std::size_t old_row = old_of_new ? old_of_new[a] : a;
       if (hs_pp_)
-        carry_row(old_pp, old_row, old_of_new, &pp_.col[pp_.row[a]], count[a],
+        carry_row(old_pp, old_row, old_of_new, pp_.col.data() + pp_.row[a], count[a],
                   pp_.hist.data() + pp_.row[a] * hs_pp_, hs_pp_, true);
       if (hs_pw_)
-        carry_row(old_pw, old_row, nullptr, &pw_.col[pw_.row[a]], wcount[a],
+        carry_row(old_pw, old_row, nullptr, pw_.col.data() + pw_.row[a], wcount[a],
                   pw_.hist.data() + pw_.row[a] * hs_pw_, hs_pw_, false);
     }
   }

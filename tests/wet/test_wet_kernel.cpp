@@ -101,7 +101,8 @@ TEST(WetKernel, WallBridgeDrawsFromTheParticleOnly) {
   json s = wbwet::list_scene(json::array({{0, 0, 0.5 * kD - 1e-6}}), json::array({{0, 0, 0}}), 1e-5, 1e-3,
                              {0, 0, -9.81});
   s["effects"]["cohesion"] = wbwet::cohesion(0.02);
-  wetbed::Simulation sim(wbwet::resolve(s), nullptr, threads(1));
+  const wetbed::Scene sim_scene = wbwet::resolve(s);
+  wetbed::Simulation sim(sim_scene, nullptr, threads(1));
   for (int k = 0; k < 20; ++k) sim.step();
   const auto t = sim.liquid_totals();
   const double l0 = wbwet::film(0.02);
@@ -123,7 +124,8 @@ TEST(WetKernel, SplitRulesR3WeightedAndFixed) {
   };
   const double l1 = wbwet::film(0.01, d1), l2 = wbwet::film(0.01, d2);
   {
-    wetbed::Simulation sim(wbwet::resolve(scene({{"split", "r3_weighted"}, {"share", 0.2}})), nullptr, threads(1));
+    const wetbed::Scene sim_scene = wbwet::resolve(scene({{"split", "r3_weighted"}, {"share", 0.2}}));
+    wetbed::Simulation sim(sim_scene, nullptr, threads(1));
     const auto &p = sim.particles();
     const std::uint32_t a = wbwet::index_of(p, 0), b = wbwet::index_of(p, 1);
     const double v = 0.2 * (l1 + l2), w1 = d1 * d1 * d1 / (d1 * d1 * d1 + d2 * d2 * d2);
@@ -133,7 +135,8 @@ TEST(WetKernel, SplitRulesR3WeightedAndFixed) {
   }
   {
     const double vb = 0.5 * l2;  // more than the small particle can give as a half? no: 0.25 l2 each
-    wetbed::Simulation sim(wbwet::resolve(scene({{"split", "fixed"}, {"bridge_volume", vb}})), nullptr, threads(1));
+    const wetbed::Scene sim_scene = wbwet::resolve(scene({{"split", "fixed"}, {"bridge_volume", vb}}));
+    wetbed::Simulation sim(sim_scene, nullptr, threads(1));
     const auto &p = sim.particles();
     const std::uint32_t a = wbwet::index_of(p, 0), b = wbwet::index_of(p, 1);
     EXPECT_NEAR(sim.bridge_volume(a, b), vb, 1e-15 * vb);
@@ -143,7 +146,8 @@ TEST(WetKernel, SplitRulesR3WeightedAndFixed) {
   {
     // a fixed volume larger than the films: the bridge takes what there is
     const double vb = 4 * l1;
-    wetbed::Simulation sim(wbwet::resolve(scene({{"split", "fixed"}, {"bridge_volume", vb}})), nullptr, threads(1));
+    const wetbed::Scene sim_scene = wbwet::resolve(scene({{"split", "fixed"}, {"bridge_volume", vb}}));
+    wetbed::Simulation sim(sim_scene, nullptr, threads(1));
     const auto &p = sim.particles();
     const std::uint32_t a = wbwet::index_of(p, 0), b = wbwet::index_of(p, 1);
     EXPECT_NEAR(sim.bridge_volume(a, b), l1 + l2, 1e-15 * l1);
@@ -212,7 +216,8 @@ TEST(WetKernel, OutletRemovalAccountsForFilmsAndBridges) {
                              json::array({{0, 0, -0.5}, {0, 0, -0.5}}), 2e-6, 0.012);
   s["walls"] = json::array({{{"name", "bottom"}, {"plane", "z_min"}, {"outlet", true}}});
   s["effects"]["cohesion"] = wbwet::cohesion(0.01);
-  wetbed::Simulation sim(wbwet::resolve(s), nullptr, threads(1));
+  const wetbed::Scene sim_scene = wbwet::resolve(s);
+  wetbed::Simulation sim(sim_scene, nullptr, threads(1));
   const double l0 = wbwet::film(0.01), v = 0.2 * l0;
   ASSERT_NEAR(sim.liquid_totals().bridges, v, 1e-15 * v);
   bool left = false;
@@ -298,7 +303,8 @@ TEST(WetKernel, LiquidKeysValidatedWithPathValueAndAllowed) {
 TEST(WetKernel, VOverR3ReadingDiffersByFourPiOverThree) {
   json s = pair_scene(1e-3, 0);
   s["effects"]["cohesion"]["liquid"]["reading"] = "v_over_r3";
-  wetbed::Simulation sim(wbwet::resolve(s), nullptr, threads(1));
+  const wetbed::Scene sim_scene = wbwet::resolve(s);
+  wetbed::Simulation sim(sim_scene, nullptr, threads(1));
   const double r = 0.5 * kD;
   EXPECT_NEAR(sim.liquid_totals().initial, 2 * 0.01 * r * r * r, 1e-25);
   EXPECT_NEAR(sim.liquid_totals().initial * 4 * std::numbers::pi / 3, 2 * wbwet::film(0.01), 1e-22);

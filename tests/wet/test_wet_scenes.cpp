@@ -26,7 +26,8 @@ DropResult drop(double v, double viscosity, const std::string &model) {
   s["effects"]["cohesion"] = wbwet::cohesion(0.01, viscosity, json::object(), model);
   wetbed::RunOptions o;
   o.threads = 1;
-  wetbed::Simulation sim(wbwet::resolve(s), nullptr, o);
+  const wetbed::Scene sim_scene = wbwet::resolve(s);
+  wetbed::Simulation sim(sim_scene, nullptr, o);
   while (sim.time() < 0.03 - 1e-9) sim.step();
   DropResult r;
   r.bridged = sim.bridge_volume(0, -1 - 4) > 0;  // wall 4 of "box" is z_min

@@ -49,7 +49,8 @@ TEST_P(WetOverlap, BridgeInDeepOverlapStaysFinite) {
   json s = wbwet::list_scene(json::array({{-h, 0, 0.01}, {h, 0, 0.01}}), json::array({{5, 0, 0}, {-5, 0, 0}}),
                              2e-5, 0.02);
   s["effects"]["cohesion"] = wbwet::cohesion(0.01, 1e-3, json::object(), GetParam());
-  wetbed::Simulation sim(wbwet::resolve(s), nullptr, one_thread());
+  const wetbed::Scene sim_scene = wbwet::resolve(s);
+  wetbed::Simulation sim(sim_scene, nullptr, one_thread());
   ASSERT_GT(sim.bridge_volume(0, 1), 0.0);
   const double e0 = mechanical_energy(sim.particles());
   double emax = e0;

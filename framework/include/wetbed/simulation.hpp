@@ -53,6 +53,9 @@ class Simulation {
   // Creates models, inserts particles (throws InputError if they do not fit) and builds
   // the first neighbour list. `out` may be null (no analysis output possible then).
   Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt);
+  // The simulation keeps a reference to its scene: a temporary would dangle (ASan found
+  // tests doing that), so the scene must outlive the simulation.
+  Simulation(Scene &&, OutputDir *, const RunOptions &) = delete;
   ~Simulation();
 
   // Runs to scene.end. Throws NonFiniteError / PluginError; returns summary.json.
