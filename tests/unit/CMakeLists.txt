@@ -18,6 +18,9 @@ foreach(src ${_unit_tests})
     target_compile_definitions(${name} PRIVATE WB_UNIT_PLUGIN_DIR="${WB_UNIT_PLUGIN_DIR}")
     add_dependencies(${name} wbt_test_drag)
   endif()
+  if(name STREQUAL "test_coupling_kernel")  # sets the thread count of the kernel's build
+    target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)
+  endif()
   if(name STREQUAL "test_coupling_shadow")  # tests the kernel's private shadow.hpp
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
   endif()

@@ -2,14 +2,20 @@
 // reading and spreading are transposes of each other (the property behind the momentum
 // balance), the divided weights match a numerical integration of the sphere over the
 // cells where one plane cuts it, and the diffusion smoothing has the variance it is asked for.
+// The build's weights are those of the formulas, written plainly here, bit for bit and in
+// the same order on any thread count; the fused passes equal one pass per field bitwise.
 #include <wetbed/coupling.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <utility>
 #include <vector>
+
+#include <omp.h>
 
 using namespace wetbed;
 using wetbed::coupling::Grid;
@@ -192,6 +198,127 @@ TEST(CouplingKernel, GaussianWeightsFollowTheNormalDistribution) {
     const double a0 = cells[e] * dx, a1 = a0 + dx;
     const double expect = (Phi((a1 - x) / width) - Phi((a0 - x) / width)) / total;
     EXPECT_NEAR(ws[e], expect, 1e-14) << "cell " << cells[e];
+  }
+}
+
+// The weights of one particle along one axis from coupling.hpp's formulas: the cells the
+// particle (or 4 Gaussian widths) reaches, floor-and-clamp cell index, end cells extended
+// to infinity, empty cells dropped, renormalised; one cell gets weight 1.
+std::vector<std::pair<int, double>> axis_reference(int n, double lo, double dx, double x, double r, const Case &c) {
+  auto cell = [&](double y) { return static_cast<int>(std::clamp(std::floor((y - lo) / dx), 0.0, n - 1.0)); };
+  if (c.scheme == Scheme::pcm) return {{cell(x), 1.0}};
+  const bool gauss = c.scheme == Scheme::smoothed && c.smooth == Smooth::gaussian;
+  const double reach = gauss ? 4.0 * c.width : r;
+  const int i0 = cell(x - reach), i1 = cell(x + reach);
+  if (i0 == i1) return {{i0, 1.0}};
+  auto F = [](double t) {  // sphere volume below t radii
+    t = std::clamp(t, -1.0, 1.0);
+    return (2.0 + 3.0 * t - t * t * t) * 0.25;
+  };
+  auto Phi = [](double t) { return 0.5 * std::erfc(-t * std::numbers::sqrt2 * 0.5); };
+  std::vector<std::pair<int, double>> out;
+  double sum = 0;
+  for (int i = i0; i <= i1; ++i) {
+    const double a0 = i == 0 ? -HUGE_VAL : lo + i * dx, a1 = i == n - 1 ? HUGE_VAL : lo + (i + 1) * dx;
+    const double v = gauss ? Phi((a1 - x) / c.width) - Phi((a0 - x) / c.width) : F((a1 - x) / r) - F((a0 - x) / r);
+    if (v <= 0) continue;
+    out.emplace_back(i, v);
+    sum += v;
+  }
+  for (auto &e : out) e.second /= sum;
+  return out;
+}
+
+// Particles spread over a grid with an offset origin and unequal cells, some outside it,
+// some larger than a cell.
+ParticleStore particles_on(const Grid &g, int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  ParticleStore p;
+  const double dmin = std::min({g.dx[0], g.dx[1], g.dx[2]});
+  for (int k = 0; k < n; ++k) {
+    const double r = std::uniform_real_distribution<double>(0.05 * dmin, k % 50 == 0 ? 1.3 * dmin : 0.4 * dmin)(rng);
+    double x[3];
+    for (std::size_t d = 0; d < 3; ++d)
+      x[d] = g.lo[d] + std::uniform_real_distribution<double>(-r, g.n[d] * g.dx[d] + r)(rng);
+    p.add(x[0], x[1], x[2], r, 2500, static_cast<std::uint64_t>(k), 0);
+  }
+  return p;
+}
+
+TEST(CouplingKernel, BuildGivesTheFormulasWeightsBitwiseOnAnyThreadCount) {
+  Grid g;
+  g.n = {7, 3, 11};
+  g.lo = {-0.01, 0.002, 0.05};
+  g.dx = {4e-3, 5e-3, 3e-3};
+  const Case wide{Scheme::smoothed, Smooth::gaussian, 5e-3, "gaussian over more than 8 cells"};
+  std::vector<Case> cases(std::begin(kCases), std::end(kCases));
+  cases.push_back(wide);
+  const int threads = std::max(2, omp_get_max_threads());
+  for (const int n : {300, 9000}) {  // 9000: the build runs on several threads
+    const ParticleStore p = particles_on(g, n, 17);
+    for (const Case &c : cases)
+      for (const int t : {1, threads}) {
+        omp_set_num_threads(t);
+        Kernel k(g, c.scheme, c.smooth, c.width);
+        k.build(p);
+        k.build(p);  // again into the kept buffers: the same
+        std::size_t total = 0;
+        for (std::size_t a = 0; a < p.size(); ++a) {
+          const auto rx = axis_reference(g.n[0], g.lo[0], g.dx[0], p.x[a], p.radius[a], c);
+          const auto ry = axis_reference(g.n[1], g.lo[1], g.dx[1], p.y[a], p.radius[a], c);
+          const auto rz = axis_reference(g.n[2], g.lo[2], g.dx[2], p.z[a], p.radius[a], c);
+          std::vector<std::uint32_t> cells;
+          std::vector<double> ws;
+          for (const auto &[iz, wz] : rz)
+            for (const auto &[iy, wy] : ry)
+              for (const auto &[ix, wx] : rx) {
+                cells.push_back(static_cast<std::uint32_t>(ix + g.n[0] * (iy + g.n[1] * iz)));
+                ws.push_back(wz * wy * wx);
+              }
+          const auto kc = k.cells_of(a);
+          const auto kw = k.weights_of(a);
+          ASSERT_EQ(std::vector<std::uint32_t>(kc.begin(), kc.end()), cells) << c.name << " particle " << a;
+          ASSERT_EQ(std::vector<double>(kw.begin(), kw.end()), ws) << c.name << " particle " << a;
+          total += cells.size();
+        }
+        EXPECT_EQ(k.entries(), total) << c.name;
+      }
+  }
+  omp_set_num_threads(threads);
+}
+
+TEST(CouplingKernel, FusedPassesEqualOnePassPerFieldBitwise) {
+  const Grid g = grid(6, 2, 9, 5e-3);
+  const ParticleStore p = random_particles(g, 500, 0.5e-3, 4e-3, 23);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  constexpr std::size_t m = 4;
+  std::vector<std::vector<double>> q(m, std::vector<double>(p.size())), f(m, std::vector<double>(g.cells()));
+  for (auto &v : q)
+    for (double &x : v) x = u(rng);
+  for (auto &v : f)
+    for (double &x : v) x = u(rng);
+  for (const Case &c : kCases) {
+    Kernel k(g, c.scheme, c.smooth, c.width);
+    k.build(p);
+    std::vector<std::vector<double>> one(m, std::vector<double>(g.cells(), 0.5)), fused = one;
+    std::vector<std::vector<double>> at_one(m, std::vector<double>(p.size())), at_fused = at_one;
+    std::vector<std::span<const double>> qin, fin;
+    std::vector<std::span<double>> dout, iout;
+    for (std::size_t j = 0; j < m; ++j) {
+      k.distribute(q[j], one[j]);
+      k.interpolate(f[j], at_one[j]);
+      qin.emplace_back(q[j]);
+      fin.emplace_back(f[j]);
+      dout.emplace_back(fused[j]);
+      iout.emplace_back(at_fused[j]);
+    }
+    k.distribute_fields(qin, dout);
+    k.interpolate_fields(fin, iout);
+    for (std::size_t j = 0; j < m; ++j) {
+      EXPECT_EQ(fused[j], one[j]) << c.name << " field " << j;
+      EXPECT_EQ(at_fused[j], at_one[j]) << c.name << " field " << j;
+    }
   }
 }
 

@@ -77,6 +77,9 @@ class Kernel {
   void build(const ParticleStore &p);
   // Cell field (size cells) from particle values: out_c += sum_p w_pc q_p (then diffused).
   void distribute(std::span<const double> q, std::span<double> out) const;
+  // Up to 8 fields in one pass over the weights (out[k] from q[k]), bitwise the same as
+  // one distribute per field (each cell receives its terms in the same order).
+  void distribute_fields(std::span<const std::span<const double>> q, std::span<const std::span<double>> out) const;
   // Particle values from a cell field: q_p = sum_c w_pc f_c (the field diffused first).
   void interpolate(std::span<const double> field, std::span<double> q) const;
   // Up to 8 fields in one pass over the weights (out[k] from fields[k]), bitwise the same
@@ -88,24 +91,14 @@ class Kernel {
   // The weights of particle a (cells and weights), for tests.
   std::span<const std::uint32_t> cells_of(std::size_t a) const;
   std::span<const double> weights_of(std::size_t a) const;
+  // Per-thread build buffers, kept between builds (they only grow): entries [0, used).
+  struct alignas(64) BuildBuffer {  // a cache line of its own: the threads write theirs
+    std::vector<std::uint32_t> cell;
+    std::vector<double> w;
+    std::size_t used = 0;
+  };
 
  private:
-  // One axis's cells and weights: inline storage for the usual few cells, so that the
-  // per-particle build allocates nothing.
-  struct AxisWeights {
-    static constexpr int kInline = 8;
-    int n = 0;
-    int *idx = nullptr;
-    double *w = nullptr;
-    std::array<int, kInline> idx_inline{};
-    std::array<double, kInline> w_inline{};
-    std::vector<int> idx_wide;
-    std::vector<double> w_wide;
-    void resize(int m);
-  };
-  void axis_weights(int axis, double x, double r, AxisWeights &out) const;
-  void build_range(const ParticleStore &p, std::size_t b, std::size_t e, std::vector<std::uint32_t> &cell,
-                   std::vector<double> &w, std::uint32_t *end) const;
   void diffuse(std::span<double> f) const;
   Grid g_;
   FluidScene::VoidScheme scheme_;
@@ -115,8 +108,8 @@ class Kernel {
   std::array<double, 3> alpha_{};  // per step and axis: D dt / dx^2
   std::vector<std::uint32_t> start_, cell_;
   std::vector<double> w_;
-  std::vector<std::vector<std::uint32_t>> part_cell_;  // build: per-thread buffers, kept
-  std::vector<std::vector<double>> part_w_;
+  std::vector<BuildBuffer> part_;       // build: one per thread
+  std::vector<std::size_t> part_offset_;  // build: each thread's first entry in cell_
   mutable std::vector<double> tmp_;
 };
 

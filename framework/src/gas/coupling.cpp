@@ -221,27 +221,35 @@ void Exchange::exchange(const ParticleStore &p, const GasFields &before, double 
   const double vc = g_.cell_volume();
   // model B: the particle's buoyancy -V_p rho_g g is part of the exchanged force
   const auto &gr = f_.gas.gravity;
+  // force on the gas from particle a per axis: semi-implicit K v_p (the solver adds
+  // -k u), explicit -(K (u_old - v_p)); model B adds the reaction to the buoyancy. One
+  // pass over the weights for k and the three sources.
   std::fill(k_.begin(), k_.end(), 0.0);
-  q_.resize(n);
   std::array<std::vector<double> *, 3> s = {&sx_, &sy_, &sz_};
   const std::vector<double> *u[3] = {&ux_p_, &uy_p_, &uz_p_};
   const std::vector<double> *v[3] = {&p.vx, &p.vy, &p.vz};
+  q_.resize(3 * n);
+  std::array<std::span<const double>, 4> in;
+  std::array<std::span<double>, 4> out;
+  std::size_t m = 0;
   if (f_.semi_implicit) {
-    kernel_.distribute(coef_, k_);
-    for (double &x : k_) x /= vc;
+    in[m] = coef_;
+    out[m++] = k_;
   }
   for (std::size_t d = 0; d < 3; ++d) {
-    std::vector<double> &sd = *s[d];
-    std::fill(sd.begin(), sd.end(), 0.0);
+    double *qd = q_.data() + d * n;
+    const double *ud = u[d]->data(), *vd = v[d]->data();
     for (std::size_t a = 0; a < n; ++a) {
-      // force on the gas from particle a: semi-implicit K v_p (the solver adds -k u),
-      // explicit -(K (u_old - v_p)); model B adds the reaction to the buoyancy
       const double extra = model_b ? vol_[a] * rho_g_ * gr[d] : 0.0;
-      q_[a] = (f_.semi_implicit ? coef_[a] * (*v[d])[a] : -coef_[a] * ((*u[d])[a] - (*v[d])[a])) + extra;
+      qd[a] = (f_.semi_implicit ? coef_[a] * vd[a] : -coef_[a] * (ud[a] - vd[a])) + extra;
     }
-    kernel_.distribute(q_, sd);
-    for (double &x : sd) x /= vc;
+    in[m] = {qd, n};
+    out[m++] = *s[d];
   }
+  for (std::size_t k = 0; k < m; ++k) std::fill(out[k].begin(), out[k].end(), 0.0);
+  kernel_.distribute_fields({in.data(), m}, {out.data(), m});
+  for (std::size_t k = 0; k < m; ++k)
+    for (double &x : out[k]) x /= vc;
   if (!f_.semi_implicit) {  // the drag is final now: the gas state before the advance
     for (std::size_t a = 0; a < n; ++a) {
       const double bx = model_b ? -vol_[a] * rho_g_ * gr[0] : 0.0, by = model_b ? -vol_[a] * rho_g_ * gr[1] : 0.0,

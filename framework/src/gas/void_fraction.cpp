@@ -54,29 +54,65 @@ Kernel::Kernel(const Grid &g, FluidScene::VoidScheme scheme, FluidScene::Smoothi
   }
 }
 
-// The cells along one axis a particle at x (radius r) reaches, and its weight in each.
-void Kernel::axis_weights(int axis, double x, double r, AxisWeights &out) const {
-  const auto a = static_cast<std::size_t>(axis);
-  const int n = g_.n[a];
-  const double lo = g_.lo[a], dx = g_.dx[a];
+namespace {
+// One axis of the grid, copied for the build loop.
+struct AxisGrid {
+  int n;
+  double lo, dx;
   // floor, then clamped to the grid: truncation gives the same cell once clamped at 0
-  auto cell_of = [&](double y) {
+  int cell(double y) const {
     const double c = (y - lo) / dx;
     return c < 1.0 ? 0 : (c >= n - 1 ? n - 1 : static_cast<int>(c));
-  };
-  if (scheme_ == FluidScene::VoidScheme::pcm) {
-    out.resize(1);
-    out.idx[0] = cell_of(x);
-    out.w[0] = 1.0;
+  }
+};
+
+// One axis's cells and weights: inline storage for the usual few cells (a wide Gaussian
+// or a particle larger than the cells may need more), so that the build allocates nothing.
+struct AxisWeights {
+  static constexpr int kInline = 8;
+  int n = 0;
+  int *idx = nullptr;
+  double *w = nullptr;
+  std::array<int, kInline> idx_inline{};
+  std::array<double, kInline> w_inline{};
+  std::vector<int> idx_wide;
+  std::vector<double> w_wide;
+  void resize(int m) {
+    n = m;
+    if (m <= kInline) [[likely]] {
+      idx = idx_inline.data();
+      w = w_inline.data();
+      return;
+    }
+    idx_wide.resize(static_cast<std::size_t>(m));
+    w_wide.resize(static_cast<std::size_t>(m));
+    idx = idx_wide.data();
+    w = w_wide.data();
+  }
+  void one(int i) {  // the whole particle in cell i along this axis: v / v = 1 exactly
+    n = 1;
+    idx = idx_inline.data();
+    w = w_inline.data();
+    idx[0] = i;
+    w[0] = 1.0;
+  }
+};
+
+// How a scheme weighs the cells along one axis (smoothed + diffusion builds the divided
+// weights and diffuses afterwards).
+enum class AxisRule { pcm, sphere, gauss };
+
+// The cells along one axis a particle at x (radius r) reaches, and its weight in each.
+template <AxisRule R>
+inline void axis_weights(const AxisGrid &ag, double x, double r, double width, AxisWeights &out) {
+  if constexpr (R == AxisRule::pcm) {
+    out.one(ag.cell(x));
     return;
   }
-  const bool gauss = scheme_ == FluidScene::VoidScheme::smoothed && smoothing_ == FluidScene::Smoothing::gaussian;
-  const double reach = gauss ? kGaussReach * width_ : r;
-  const int i0 = cell_of(x - reach), i1 = cell_of(x + reach);
-  if (i0 == i1) {  // inside one cell along this axis (most particles): v / v = 1 exactly
-    out.resize(1);
-    out.idx[0] = i0;
-    out.w[0] = 1.0;
+  const double reach = R == AxisRule::gauss ? kGaussReach * width : r;
+  const int i0 = ag.cell(x - reach), i1 = ag.cell(x + reach);
+  if (i0 == i1) {  // inside one cell along this axis (most particles)
+    out.one(i0);
     return;
   }
   out.resize(i1 - i0 + 1);
@@ -84,11 +120,11 @@ void Kernel::axis_weights(int axis, double x, double r, AxisWeights &out) const 
   double sum = 0;
   for (int i = i0; i <= i1; ++i) {
     // the first and last cells extend to infinity: nothing leaves the grid
-    const double a0 = i == 0 ? -HUGE_VAL : lo + i * dx;
-    const double a1 = i == n - 1 ? HUGE_VAL : lo + (i + 1) * dx;
+    const double a0 = i == 0 ? -HUGE_VAL : ag.lo + i * ag.dx;
+    const double a1 = i == ag.n - 1 ? HUGE_VAL : ag.lo + (i + 1) * ag.dx;
     double v;
-    if (gauss)
-      v = normal_below((a1 - x) / width_) - normal_below((a0 - x) / width_);
+    if constexpr (R == AxisRule::gauss)
+      v = normal_below((a1 - x) / width) - normal_below((a0 - x) / width);
     else
       v = sphere_below((a1 - x) / r) - sphere_below((a0 - x) / r);
     if (v <= 0) continue;
@@ -101,43 +137,52 @@ void Kernel::axis_weights(int axis, double x, double r, AxisWeights &out) const 
   for (int k = 0; k < m; ++k) out.w[k] /= sum;  // exactly 1 per axis (the truncated Gaussian tail)
 }
 
-void Kernel::AxisWeights::resize(int m) {
-  n = m;
-  if (m <= kInline) {
-    idx = idx_inline.data();
-    w = w_inline.data();
-    return;
-  }
-  idx_wide.resize(static_cast<std::size_t>(m));
-  w_wide.resize(static_cast<std::size_t>(m));
-  idx = idx_wide.data();
-  w = w_wide.data();
-}
-
-// The weights of particles [b, e) appended to cell/w, the end of each particle's entries
-// (counted from the first of the range) in end[a].
-void Kernel::build_range(const ParticleStore &p, std::size_t b, std::size_t e, std::vector<std::uint32_t> &cell,
-                         std::vector<double> &w, std::uint32_t *end) const {
-  std::array<AxisWeights, 3> ax;
-  const auto nx = static_cast<std::uint32_t>(g_.n[0]), ny = static_cast<std::uint32_t>(g_.n[1]);
-  cell.clear();
-  w.clear();
+// The weights of particles [b, e) into buf (entries [0, buf.used)), the end of each
+// particle's entries (counted from the first of the range) in end[a - b]. Per particle
+// the 3D weights are the products of the axes', z slowest and x fastest.
+template <AxisRule R>
+void build_range(const Grid &g, double width, const ParticleStore &p, std::size_t b, std::size_t e,
+                 Kernel::BuildBuffer &buf, std::uint32_t *end) {
+  const AxisGrid gx{g.n[0], g.lo[0], g.dx[0]}, gy{g.n[1], g.lo[1], g.dx[1]}, gz{g.n[2], g.lo[2], g.dx[2]};
+  const auto nx = static_cast<std::uint32_t>(g.n[0]), ny = static_cast<std::uint32_t>(g.n[1]);
+  const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data(), *pr = p.radius.data();
+  AxisWeights ax, ay, az;
+  std::size_t used = 0;
   for (std::size_t a = b; a < e; ++a) {
-    axis_weights(0, p.x[a], p.radius[a], ax[0]);
-    axis_weights(1, p.y[a], p.radius[a], ax[1]);
-    axis_weights(2, p.z[a], p.radius[a], ax[2]);
-    for (int kz = 0; kz < ax[2].n; ++kz)
-      for (int ky = 0; ky < ax[1].n; ++ky) {
-        const double wyz = ax[2].w[kz] * ax[1].w[ky];
-        const std::uint32_t base = nx * (static_cast<std::uint32_t>(ax[1].idx[ky]) + ny * static_cast<std::uint32_t>(ax[2].idx[kz]));
-        for (int kx = 0; kx < ax[0].n; ++kx) {
-          cell.push_back(base + static_cast<std::uint32_t>(ax[0].idx[kx]));
-          w.push_back(wyz * ax[0].w[kx]);
+    const double r = pr[a];
+    axis_weights<R>(gx, px[a], r, width, ax);
+    axis_weights<R>(gy, py[a], r, width, ay);
+    axis_weights<R>(gz, pz[a], r, width, az);
+    const std::size_t m = static_cast<std::size_t>(ax.n) * static_cast<std::size_t>(ay.n) * static_cast<std::size_t>(az.n);
+    if (used + m > buf.cell.size()) [[unlikely]] {
+      const std::size_t grow = std::max(2 * buf.cell.size(), used + m + 1024);
+      buf.cell.resize(grow);
+      buf.w.resize(grow);
+    }
+    std::uint32_t *cell = buf.cell.data() + used;
+    double *w = buf.w.data() + used;
+    if (m == 1) {  // one cell (most particles): the loops below, unrolled
+      *cell = nx * (static_cast<std::uint32_t>(ay.idx[0]) + ny * static_cast<std::uint32_t>(az.idx[0])) +
+              static_cast<std::uint32_t>(ax.idx[0]);
+      *w = az.w[0] * ay.w[0] * ax.w[0];
+    } else {
+      std::size_t k = 0;
+      for (int kz = 0; kz < az.n; ++kz)
+        for (int ky = 0; ky < ay.n; ++ky) {
+          const double wyz = az.w[kz] * ay.w[ky];
+          const std::uint32_t base = nx * (static_cast<std::uint32_t>(ay.idx[ky]) + ny * static_cast<std::uint32_t>(az.idx[kz]));
+          for (int kx = 0; kx < ax.n; ++kx, ++k) {
+            cell[k] = base + static_cast<std::uint32_t>(ax.idx[kx]);
+            w[k] = wyz * ax.w[kx];
+          }
         }
-      }
-    end[a - b] = static_cast<std::uint32_t>(cell.size());
+    }
+    used += m;
+    end[a - b] = static_cast<std::uint32_t>(used);
   }
+  buf.used = used;
 }
+}  // namespace
 
 // Per thread a contiguous range of particles into its own buffers, then copied in range
 // order: the same entries in the same order as one thread (thread-count independent).
@@ -146,29 +191,36 @@ void Kernel::build(const ParticleStore &p) {
   start_.resize(n + 1);
   start_[0] = 0;
   const int nt = n >= kParallelMinParticles ? std::max(1, omp_get_max_threads()) : 1;
-  if (part_cell_.size() < static_cast<std::size_t>(nt)) {
-    part_cell_.resize(static_cast<std::size_t>(nt));
-    part_w_.resize(static_cast<std::size_t>(nt));
-  }
-  std::vector<std::size_t> offset(static_cast<std::size_t>(nt) + 1, 0);
+  if (part_.size() < static_cast<std::size_t>(nt)) part_.resize(static_cast<std::size_t>(nt));
+  part_offset_.assign(static_cast<std::size_t>(nt) + 1, 0);
+  const bool gauss = scheme_ == FluidScene::VoidScheme::smoothed && smoothing_ == FluidScene::Smoothing::gaussian;
+  const AxisRule rule = scheme_ == FluidScene::VoidScheme::pcm ? AxisRule::pcm : gauss ? AxisRule::gauss : AxisRule::sphere;
 #pragma omp parallel num_threads(nt)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto T = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t b = n * t / T, e = n * (t + 1) / T;
-    build_range(p, b, e, part_cell_[t], part_w_[t], start_.data() + b + 1);
-    offset[t + 1] = part_cell_[t].size();
+    BuildBuffer &buf = part_[t];
+    std::uint32_t *end = start_.data() + b + 1;
+    switch (rule) {
+      case AxisRule::pcm: build_range<AxisRule::pcm>(g_, width_, p, b, e, buf, end); break;
+      case AxisRule::sphere: build_range<AxisRule::sphere>(g_, width_, p, b, e, buf, end); break;
+      case AxisRule::gauss: build_range<AxisRule::gauss>(g_, width_, p, b, e, buf, end); break;
+    }
+    part_offset_[t + 1] = buf.used;
 #pragma omp barrier
 #pragma omp single
     {
-      for (std::size_t k = 0; k < T; ++k) offset[k + 1] += offset[k];
-      cell_.resize(offset[T]);
-      w_.resize(offset[T]);
+      for (std::size_t k = 0; k < T; ++k) part_offset_[k + 1] += part_offset_[k];
+      cell_.resize(part_offset_[T]);
+      w_.resize(part_offset_[T]);
     }  // implied barrier
-    const auto o = static_cast<std::uint32_t>(offset[t]);
-    for (std::size_t a = b; a < e; ++a) start_[a + 1] += o;
-    std::copy(part_cell_[t].begin(), part_cell_[t].end(), cell_.begin() + static_cast<std::ptrdiff_t>(offset[t]));
-    std::copy(part_w_[t].begin(), part_w_[t].end(), w_.begin() + static_cast<std::ptrdiff_t>(offset[t]));
+    const std::size_t o = part_offset_[t];
+    if (o > 0)
+      for (std::size_t a = b; a < e; ++a) start_[a + 1] += static_cast<std::uint32_t>(o);
+    const auto used = static_cast<std::ptrdiff_t>(buf.used);
+    std::copy(buf.cell.begin(), buf.cell.begin() + used, cell_.begin() + static_cast<std::ptrdiff_t>(o));
+    std::copy(buf.w.begin(), buf.w.begin() + used, w_.begin() + static_cast<std::ptrdiff_t>(o));
   }
 }
 
@@ -180,12 +232,36 @@ std::span<const double> Kernel::weights_of(std::size_t a) const {
 }
 
 void Kernel::distribute(std::span<const double> q, std::span<double> out) const {
-  const std::size_t n = start_.size() - 1;
-  for (std::size_t a = 0; a < n; ++a) {
-    const double v = q[a];
-    for (std::uint32_t e = start_[a]; e < start_[a + 1]; ++e) out[cell_[e]] += w_[e] * v;
+  distribute_fields({&q, 1}, {&out, 1});
+}
+
+// A scatter, serial: each cell receives its terms in particle order, entry order, as one
+// field at a time would give them.
+void Kernel::distribute_fields(std::span<const std::span<const double>> q, std::span<const std::span<double>> out) const {
+  constexpr std::size_t kMaxFields = 8;
+  const std::size_t m = q.size();
+  if (m == 0) return;
+  if (m > kMaxFields || out.size() != m) throw std::logic_error("Kernel::distribute_fields: 1 to 8 fields, one output each");
+  std::array<const double *, kMaxFields> v{};
+  std::array<double *, kMaxFields> f{};
+  for (std::size_t k = 0; k < m; ++k) {
+    v[k] = q[k].data();
+    f[k] = out[k].data();
   }
-  if (steps_ > 0) diffuse(out);
+  const std::size_t n = start_.size() - 1;
+  const std::uint32_t *st = start_.data(), *cl = cell_.data();
+  const double *wt = w_.data();
+  for (std::size_t a = 0; a < n; ++a) {
+    std::array<double, kMaxFields> qa{};
+    for (std::size_t k = 0; k < m; ++k) qa[k] = v[k][a];
+    for (std::uint32_t e = st[a]; e < st[a + 1]; ++e) {
+      const double w = wt[e];
+      const std::uint32_t c = cl[e];
+      for (std::size_t k = 0; k < m; ++k) f[k][c] += w * qa[k];
+    }
+  }
+  if (steps_ > 0)
+    for (std::size_t k = 0; k < m; ++k) diffuse(out[k]);
 }
 
 void Kernel::interpolate(std::span<const double> field, std::span<double> q) const {
