@@ -257,20 +257,28 @@ double GasSolver::Impl::boundary_velocity(int a, const std::array<int, 3> &q, do
 }
 
 void GasSolver::Impl::update_outputs() {
-  for (int a = 0; a < 3; ++a) {
-    const auto ua = std::size_t(a);
-    for_each_index(g.n, [&](const std::array<int, 3> &q) {
-      std::array<int, 3> qp = q;
-      qp[ua] += 1;
-      const std::size_t c = g.cell(q);
-      uc[ua][c] = 0.5 * (u[ua][g.face(a, q)] + u[ua][g.face(a, qp)]);
-      std::array<int, 3> lo = q, hi = q;
-      if (q[ua] > 0) lo[ua] -= 1;
-      if (q[ua] + 1 < g.n[ua]) hi[ua] += 1;
-      const int span = hi[ua] - lo[ua];
-      grad[ua][c] = span > 0 ? (p[g.cell(hi)] - p[g.cell(lo)]) / (span * g.h[ua]) : 0.0;
-    });
-  }
+  // per cell: the face average of each component and the pressure gradient (central
+  // inside, one-sided at the boundaries), with strides instead of index boxes
+  const std::array<int, 3> n = g.n;
+  const std::size_t nx = std::size_t(n[0]), ny = std::size_t(n[1]);
+  const std::array<std::size_t, 3> cs = g.cell_strides();
+  std::size_t c = 0;
+  for (int iz = 0; iz < n[2]; ++iz)
+    for (int iy = 0; iy < n[1]; ++iy)
+      for (int ix = 0; ix < n[0]; ++ix, ++c) {
+        const std::array<int, 3> q{ix, iy, iz};
+        // the low face of cell c in each component's storage and the stride to its high face
+        const std::size_t flo[3] = {std::size_t(ix) + (nx + 1) * (std::size_t(iy) + ny * std::size_t(iz)),
+                                    std::size_t(ix) + nx * (std::size_t(iy) + (ny + 1) * std::size_t(iz)), c};
+        const std::size_t fst[3] = {1, nx, nx * ny};
+        for (std::size_t a = 0; a < 3; ++a) {
+          uc[a][c] = 0.5 * (u[a][flo[a]] + u[a][flo[a] + fst[a]]);
+          const bool down = q[a] > 0, up = q[a] + 1 < n[a];
+          const int span = (up ? 1 : 0) + (down ? 1 : 0);
+          const std::size_t lo = down ? c - cs[a] : c, hi = up ? c + cs[a] : c;
+          grad[a][c] = span > 0 ? (p[hi] - p[lo]) / (span * g.h[a]) : 0.0;
+        }
+      }
 }
 
 GasSolver::GasSolver(const GasSettings &s) : impl_(new Impl(s)) {}

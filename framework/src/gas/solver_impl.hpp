@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace wetbed::gas {
@@ -59,6 +60,37 @@ inline void for_each_index(const std::array<int, 3> &d, F &&f) {
   for (q[2] = 0; q[2] < d[2]; ++q[2])
     for (q[1] = 0; q[1] < d[1]; ++q[1])
       for (q[0] = 0; q[0] < d[0]; ++q[0]) f(q);
+}
+
+// The faces of component A (a compile-time axis, so that q[A] is no run-time index) in
+// storage order: f(fi, q, cL, cR) with fi the face index, q its index box coordinates, cR
+// the cell on its high side (valid when q[A] < n[A]) and cL the cell on its low side
+// (valid when q[A] > 0; the unsigned value wraps otherwise and must not be used).
+template <int A, class F>
+inline void for_each_face(const Grid &g, F &&f) {
+  const std::array<int, 3> d = g.face_dims(A);
+  const std::size_t nx = std::size_t(g.n[0]), ny = std::size_t(g.n[1]);
+  const std::size_t sa = A == 0 ? 1 : A == 1 ? nx : nx * ny;
+  std::size_t fi = 0;
+  std::array<int, 3> q{};
+  for (q[2] = 0; q[2] < d[2]; ++q[2])
+    for (q[1] = 0; q[1] < d[1]; ++q[1]) {
+      const std::size_t row = nx * (std::size_t(q[1]) + ny * std::size_t(q[2]));
+      for (q[0] = 0; q[0] < d[0]; ++q[0], ++fi) {
+        const std::size_t cR = row + std::size_t(q[0]);
+        f(fi, static_cast<const std::array<int, 3> &>(q), cR - sa, cR);
+      }
+    }
+}
+
+// Calls f(std::integral_constant<int, a>{}): a run-time axis as a compile-time one.
+template <class F>
+inline void with_axis(int a, F &&f) {
+  switch (a) {
+    case 0: f(std::integral_constant<int, 0>{}); break;
+    case 1: f(std::integral_constant<int, 1>{}); break;
+    default: f(std::integral_constant<int, 2>{}); break;
+  }
 }
 
 // What a boundary face of one cell is, after the patches have been laid on it.
@@ -199,6 +231,8 @@ struct GasSolver::Impl {
   StepReport advance(double dt);
   void set_inlet_time(double t);
   void assemble_momentum(int a, double dt);
+  template <int A>
+  void assemble_momentum_axis(double dt);
   void solve_momentum(int a, StepReport &rep);
   void project(double dt, StepReport &rep);
   int pcg(double threshold, Eigen::VectorXd &x, bool &converged);

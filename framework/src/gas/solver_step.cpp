@@ -59,28 +59,50 @@ std::array<int, 3> cell_coords(const Grid &g, std::size_t c) {
 
 StepReport GasSolver::Impl::advance(double dt) {
   StepReport rep;
-  for (int a = 0; a < 3; ++a) {
-    const auto ua = std::size_t(a);
-    for_each_index(g.face_dims(a), [&](const std::array<int, 3> &q) {
-      const std::size_t f = g.face(a, q);
-      phi[ua][f] = face_eps(a, q, eps_old) * u[ua][f];
-      eps_f[ua][f] = face_eps(a, q, eps);
+  // face_eps of the old and new gas fraction, written out per face (the same sums)
+  for (int a = 0; a < 3; ++a)
+    with_axis(a, [&](auto axis) {
+      constexpr int A = decltype(axis)::value;
+      const int na = g.n[A];
+      const double *eo = eps_old.data(), *en = eps.data(), *ua = u[A].data();
+      double *ph = phi[A].data(), *ef = eps_f[A].data();
+      for_each_face<A>(g, [&](std::size_t f, const std::array<int, 3> &q, std::size_t cL, std::size_t cR) {
+        double e_old, e_new;
+        if (q[A] == 0) {
+          e_old = eo[cR];
+          e_new = en[cR];
+        } else if (q[A] == na) {
+          e_old = eo[cL];
+          e_new = en[cL];
+        } else {
+          e_old = 0.5 * (eo[cL] + eo[cR]);
+          e_new = 0.5 * (en[cL] + en[cR]);
+        }
+        ph[f] = e_old * ua[f];
+        ef[f] = e_new;
+      });
     });
-  }
   // the normal viscous stresses at the cell centres, eps mu (du_a/dx_a - 2/3 div u), for
   // the explicit part of div(eps tau)
-  if (s.viscosity > 0)
-    for_each_index(g.n, [&](const std::array<int, 3> &c) {
-      double du[3], div = 0;
-      for (int d = 0; d < 3; ++d) {
-        std::array<int, 3> cp = c;
-        cp[std::size_t(d)] += 1;
-        du[d] = (u[std::size_t(d)][g.face(d, cp)] - u[std::size_t(d)][g.face(d, c)]) / g.h[std::size_t(d)];
-        div += du[d];
-      }
-      const std::size_t i = g.cell(c);
-      for (int d = 0; d < 3; ++d) tau_c[std::size_t(d)][i] = s.viscosity * eps[i] * (du[d] - 2.0 / 3.0 * div);
-    });
+  if (s.viscosity > 0) {
+    const std::size_t nx = std::size_t(g.n[0]), ny = std::size_t(g.n[1]);
+    const double *u0 = u[0].data(), *u1 = u[1].data(), *u2 = u[2].data();
+    std::size_t i = 0;
+    for (int iz = 0; iz < g.n[2]; ++iz)
+      for (int iy = 0; iy < g.n[1]; ++iy)
+        for (int ix = 0; ix < g.n[0]; ++ix, ++i) {
+          // the low faces of cell i in each component's storage; the high ones one stride on
+          const std::size_t f0 = std::size_t(ix) + (nx + 1) * (std::size_t(iy) + ny * std::size_t(iz));
+          const std::size_t f1 = std::size_t(ix) + nx * (std::size_t(iy) + (ny + 1) * std::size_t(iz));
+          const std::size_t f2 = i;
+          double du[3], div = 0;
+          du[0] = (u0[f0 + 1] - u0[f0]) / g.h[0];
+          du[1] = (u1[f1 + nx] - u1[f1]) / g.h[1];
+          du[2] = (u2[f2 + nx * ny] - u2[f2]) / g.h[2];
+          for (int d = 0; d < 3; ++d) div += du[d];
+          for (int d = 0; d < 3; ++d) tau_c[std::size_t(d)][i] = s.viscosity * eps[i] * (du[d] - 2.0 / 3.0 * div);
+        }
+  }
   velocity_scale = 0;
   for (int a = 0; a < 3; ++a)
     for (double v : u[std::size_t(a)]) velocity_scale = std::max(velocity_scale, std::abs(v));
@@ -90,10 +112,11 @@ StepReport GasSolver::Impl::advance(double dt) {
   velocity_scale = std::max(velocity_scale, std::hypot(s.gravity[0], s.gravity[1], s.gravity[2]) * dt);
   // The three components are independent (own matrix, solver and right-hand side, shared
   // inputs read only): they run concurrently, each with its own report, combined in
-  // component order (the same result on any number of threads).
+  // component order (the same result on any number of threads); on two threads the first
+  // free one takes the third.
   std::array<StepReport, 3> part;
   std::array<std::exception_ptr, 3> failure;
-#pragma omp parallel for schedule(static, 1) num_threads(std::min(3, omp_get_max_threads()))
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min(3, omp_get_max_threads()))
   for (int a = 0; a < 3; ++a) {
     try {
       assemble_momentum(a, dt);
@@ -116,7 +139,13 @@ StepReport GasSolver::Impl::advance(double dt) {
 }
 
 void GasSolver::Impl::assemble_momentum(int a, double dt) {
-  const auto ua = std::size_t(a);
+  with_axis(a, [&](auto axis) { assemble_momentum_axis<decltype(axis)::value>(dt); });
+}
+
+template <int A>
+void GasSolver::Impl::assemble_momentum_axis(double dt) {
+  constexpr int a = A;
+  constexpr auto ua = std::size_t(A);
   MomentumMatrix &M = mom[ua];
   double *val = M.m.valuePtr();
   const long *pos = M.pos.data();
@@ -301,25 +330,26 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
 
   // pressure coefficient c_f = e_m / a_P per face (0 where the flux is fixed)
   double umax_star = 0;
-  for (int a = 0; a < 3; ++a) {
-    const auto ua = std::size_t(a);
-    for_each_index(g.face_dims(a), [&](const std::array<int, 3> &q) {
-      const std::size_t f = g.face(a, q);
-      umax_star = std::max(umax_star, std::abs(ustar[ua][f]));
-      double c = 0;
-      if (q[ua] > 0 && q[ua] < g.n[ua]) {
-        c = (model_a ? eps_f[ua][f] : 1.0) / diag[ua][f];
-      } else {
-        const int side = q[ua] == 0 ? 0 : 1;
-        if (boundary(2 * a + side, q) == Boundary::outlet) {
-          std::array<int, 3> adj = q;
-          adj[ua] = side == 0 ? 1 : g.n[ua] - 1;
-          c = (model_a ? eps_f[ua][f] : 1.0) / diag[ua][g.face(a, adj)];
+  for (int a = 0; a < 3; ++a)
+    with_axis(a, [&](auto axis) {
+      constexpr int A = decltype(axis)::value;
+      const int na = g.n[A];
+      const std::size_t fsa = g.face_strides(A)[A];
+      const double *us = ustar[A].data(), *ef = eps_f[A].data(), *dg = diag[A].data();
+      double *cf = coef[A].data();
+      for_each_face<A>(g, [&](std::size_t f, const std::array<int, 3> &q, std::size_t, std::size_t) {
+        umax_star = std::max(umax_star, std::abs(us[f]));
+        double c = 0;
+        if (q[A] > 0 && q[A] < na) {
+          c = (model_a ? ef[f] : 1.0) / dg[f];
+        } else {
+          const int side = q[A] == 0 ? 0 : 1;
+          if (boundary(2 * A + side, q) == Boundary::outlet)  // the diagonal of the face one cell in
+            c = (model_a ? ef[f] : 1.0) / dg[side == 0 ? f + fsa : f - fsa];
         }
-      }
-      coef[ua][f] = c;
+        cf[f] = c;
+      });
     });
-  }
 
   // the outlet's pressure increment: p_out minus the pressure extrapolated to the face
   auto outlet_delta = [&](int d, int sgn, const std::array<int, 3> &c) {
@@ -332,34 +362,45 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
   PressureMatrix &M = pm;
   M.zero();
   double ddt_max = 0;
-  for_each_index(g.n, [&](const std::array<int, 3> &q) {
-    const std::size_t c = g.cell(q);
-    const double ddt = (eps[c] - eps_old[c]) / dt;
-    ddt_max = std::max(ddt_max, std::abs(ddt));
-    double rhs = -ddt, mcc = 0;
-    for (int d = 0; d < 3; ++d) {
-      const auto ud = std::size_t(d);
-      const double hd = g.h[ud];
-      for (int sgn = -1; sgn <= 1; sgn += 2) {
-        std::array<int, 3> fq = q;
-        if (sgn > 0) fq[ud] += 1;
-        const std::size_t f = g.face(d, fq);
-        const double ef = eps_f[ud][f];
-        rhs -= sgn * ef * ustar[ud][f] / hd;
-        if (fq[ud] > 0 && fq[ud] < g.n[ud]) {
-          const double w = ef * coef[ud][f] / (hd * hd);
-          mcc += w;
-          M.at(c, slot_of(d, sgn)) = -w;
-        } else if (coef[ud][f] > 0) {  // an outlet face: Dirichlet at distance h/2
-          const double w = 2.0 * ef * coef[ud][f] / (hd * hd);
-          mcc += w;
-          rhs += w * outlet_delta(d, sgn, q);
+  const std::size_t nx = std::size_t(g.n[0]), ny = std::size_t(g.n[1]);
+  // the stride from a cell's low face to its high face in each component's storage
+  const std::size_t fst[3] = {1, nx, nx * ny};
+  // the low face of cell (ix, iy, iz) (index c) in each component's storage
+  auto low_faces = [&](int ix, int iy, int iz, std::size_t c) {
+    return std::array<std::size_t, 3>{std::size_t(ix) + (nx + 1) * (std::size_t(iy) + ny * std::size_t(iz)),
+                                      std::size_t(ix) + nx * (std::size_t(iy) + (ny + 1) * std::size_t(iz)), c};
+  };
+  std::size_t ci = 0;  // the cell index
+  for (int iz = 0; iz < g.n[2]; ++iz)
+    for (int iy = 0; iy < g.n[1]; ++iy)
+      for (int ix = 0; ix < g.n[0]; ++ix, ++ci) {
+        const std::array<int, 3> q{ix, iy, iz};
+        const std::array<std::size_t, 3> flo = low_faces(ix, iy, iz, ci);
+        const double ddt = (eps[ci] - eps_old[ci]) / dt;
+        ddt_max = std::max(ddt_max, std::abs(ddt));
+        double rhs = -ddt, mcc = 0;
+        for (int d = 0; d < 3; ++d) {
+          const auto ud = std::size_t(d);
+          const double hd = g.h[ud];
+          for (int sgn = -1; sgn <= 1; sgn += 2) {
+            const int fqd = q[ud] + (sgn > 0 ? 1 : 0);
+            const std::size_t f = sgn > 0 ? flo[ud] + fst[ud] : flo[ud];
+            const double ef = eps_f[ud][f];
+            rhs -= sgn * ef * ustar[ud][f] / hd;
+            if (fqd > 0 && fqd < g.n[ud]) {
+              const double w = ef * coef[ud][f] / (hd * hd);
+              mcc += w;
+              M.at(ci, slot_of(d, sgn)) = -w;
+            } else if (coef[ud][f] > 0) {  // an outlet face: Dirichlet at distance h/2
+              const double w = 2.0 * ef * coef[ud][f] / (hd * hd);
+              mcc += w;
+              rhs += w * outlet_delta(d, sgn, q);
+            }
+          }
         }
+        M.at(ci, 0) = mcc;
+        p_rhs[Eigen::Index(ci)] = rhs;
       }
-    }
-    M.at(c, 0) = mcc;
-    p_rhs[Eigen::Index(c)] = rhs;
-  });
 
   // Relative residual with a floor: a right-hand side far below the flux scale (a steady
   // state) needs no more than that scale's accuracy.
@@ -419,39 +460,43 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
   }
 
   // correct the face velocities
-  for (int a = 0; a < 3; ++a) {
-    const auto ua = std::size_t(a);
-    const double ha = g.h[ua];
-    for_each_index(g.face_dims(a), [&](const std::array<int, 3> &q) {
-      const std::size_t f = g.face(a, q);
-      if (q[ua] > 0 && q[ua] < g.n[ua]) {
-        std::array<int, 3> L = q;
-        L[ua] -= 1;
-        ustar[ua][f] -= coef[ua][f] * (p_x[Eigen::Index(g.cell(q))] - p_x[Eigen::Index(g.cell(L))]) / ha;
-      } else if (coef[ua][f] > 0) {
-        const int sgn = q[ua] == 0 ? -1 : +1;
-        std::array<int, 3> c = q;
-        if (sgn > 0) c[ua] -= 1;
-        const double pc = p_x[Eigen::Index(g.cell(c))], delta = outlet_delta(a, sgn, c);
-        ustar[ua][f] -= coef[ua][f] * (sgn > 0 ? delta - pc : pc - delta) / (0.5 * ha);
-      }
+  for (int a = 0; a < 3; ++a)
+    with_axis(a, [&](auto axis) {
+      constexpr int A = decltype(axis)::value;
+      const int na = g.n[A];
+      const double ha = g.h[A];
+      const double *cf = coef[A].data(), *px = p_x.data();
+      double *us = ustar[A].data();
+      for_each_face<A>(g, [&](std::size_t f, const std::array<int, 3> &q, std::size_t cL, std::size_t cR) {
+        if (q[A] > 0 && q[A] < na) {
+          us[f] -= cf[f] * (px[cR] - px[cL]) / ha;
+        } else if (cf[f] > 0) {
+          const int sgn = q[A] == 0 ? -1 : +1;
+          std::array<int, 3> cq = q;
+          if (sgn > 0) cq[A] -= 1;
+          const double pc = px[sgn > 0 ? cL : cR], delta = outlet_delta(A, sgn, cq);
+          us[f] -= cf[f] * (sgn > 0 ? delta - pc : pc - delta) / (0.5 * ha);
+        }
+      });
     });
-  }
 
   // a non-finite field stops the run before it is stored, naming where
   for (int a = 0; a < 3; ++a) {
     const auto ua = std::size_t(a);
-    for_each_index(g.face_dims(a), [&](const std::array<int, 3> &q) {
-      const double v = ustar[ua][g.face(a, q)];
-      if (std::isfinite(v)) return;
-      std::array<int, 3> c = q;
+    const std::vector<double> &us = ustar[ua];
+    for (std::size_t f = 0; f < us.size(); ++f) {
+      const double v = us[f];
+      if (std::isfinite(v)) continue;
+      const auto d = g.face_dims(a);
+      std::array<int, 3> c{int(f % std::size_t(d[0])), int((f / std::size_t(d[0])) % std::size_t(d[1])),
+                           int(f / (std::size_t(d[0]) * std::size_t(d[1])))};
       if (c[ua] == g.n[ua]) c[ua] -= 1;
       std::ostringstream o;
       o << "gas: non-finite " << kComponent[a] << " velocity (" << v << ") on the " << kAxis[a]
         << "-face at the low side of " << where(g, c) << " at gas step " << steps + 1 << " (eps " << eps[g.cell(c)]
         << ", k " << k[g.cell(c)] << " kg/m^3/s, dt " << dt << " s)";
       throw NonFiniteError(o.str());
-    });
+    }
   }
   for (std::size_t c = 0; c < nc; ++c) {
     if (std::isfinite(p[c] + p_x[Eigen::Index(c)])) continue;
@@ -479,18 +524,19 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
 
   // continuity residual of the committed field
   double worst = 0;
-  for_each_index(g.n, [&](const std::array<int, 3> &q) {
-    const std::size_t c = g.cell(q);
-    double r = (eps[c] - eps_old[c]) / dt;
-    for (int d = 0; d < 3; ++d) {
-      std::array<int, 3> qp = q;
-      qp[std::size_t(d)] += 1;
-      const auto ud = std::size_t(d);
-      const std::size_t fp = g.face(d, qp), fm = g.face(d, q);
-      r += (eps_f[ud][fp] * u[ud][fp] - eps_f[ud][fm] * u[ud][fm]) / g.h[ud];
-    }
-    worst = std::max(worst, std::abs(r));
-  });
+  ci = 0;
+  for (int iz = 0; iz < g.n[2]; ++iz)
+    for (int iy = 0; iy < g.n[1]; ++iy)
+      for (int ix = 0; ix < g.n[0]; ++ix, ++ci) {
+        const std::array<std::size_t, 3> flo = low_faces(ix, iy, iz, ci);
+        double r = (eps[ci] - eps_old[ci]) / dt;
+        for (int d = 0; d < 3; ++d) {
+          const auto ud = std::size_t(d);
+          const std::size_t fp = flo[ud] + fst[ud], fm = flo[ud];
+          r += (eps_f[ud][fp] * u[ud][fp] - eps_f[ud][fm] * u[ud][fm]) / g.h[ud];
+        }
+        worst = std::max(worst, std::abs(r));
+      }
   rep.max_divergence = umax > 0 ? worst * g.h_min() / umax : worst;
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <type_traits>
 
 #include <omp.h>
 
@@ -116,17 +117,22 @@ inline void axis_weights(const AxisGrid &ag, double x, double r, double width, A
     return;
   }
   out.resize(i1 - i0 + 1);
+  // the share below the plane at a; the first and last cells extend to infinity (nothing
+  // leaves the grid)
+  auto below = [&](double a) {
+    if constexpr (R == AxisRule::gauss)
+      return normal_below((a - x) / width);
+    else
+      return sphere_below((a - x) / r);
+  };
   int m = 0;
   double sum = 0;
+  // a cell's upper plane is the next one's lower plane (the same expression): once each
+  double lower = below(i0 == 0 ? -HUGE_VAL : ag.lo + i0 * ag.dx);
   for (int i = i0; i <= i1; ++i) {
-    // the first and last cells extend to infinity: nothing leaves the grid
-    const double a0 = i == 0 ? -HUGE_VAL : ag.lo + i * ag.dx;
-    const double a1 = i == ag.n - 1 ? HUGE_VAL : ag.lo + (i + 1) * ag.dx;
-    double v;
-    if constexpr (R == AxisRule::gauss)
-      v = normal_below((a1 - x) / width) - normal_below((a0 - x) / width);
-    else
-      v = sphere_below((a1 - x) / r) - sphere_below((a0 - x) / r);
+    const double upper = below(i == ag.n - 1 ? HUGE_VAL : ag.lo + (i + 1) * ag.dx);
+    const double v = upper - lower;
+    lower = upper;
     if (v <= 0) continue;
     out.idx[m] = i;
     out.w[m] = v;
@@ -231,6 +237,56 @@ std::span<const double> Kernel::weights_of(std::size_t a) const {
   return {w_.data() + start_[a], start_[a + 1] - start_[a]};
 }
 
+namespace {
+constexpr std::size_t kMaxFields = 8;
+
+// The scatter of M fields (M known at compile time: the sums stay in registers).
+template <std::size_t M>
+void scatter(std::size_t n, const std::uint32_t *st, const std::uint32_t *cl, const double *wt,
+             const std::array<const double *, kMaxFields> &v, const std::array<double *, kMaxFields> &f) {
+  for (std::size_t a = 0; a < n; ++a) {
+    std::array<double, M> qa;
+    for (std::size_t k = 0; k < M; ++k) qa[k] = v[k][a];
+    for (std::uint32_t e = st[a]; e < st[a + 1]; ++e) {
+      const double w = wt[e];
+      const std::uint32_t c = cl[e];
+      for (std::size_t k = 0; k < M; ++k) f[k][c] += w * qa[k];
+    }
+  }
+}
+
+// The gather of M fields, particles [0, n) split over the threads when `parallel`.
+template <std::size_t M>
+void gather(std::ptrdiff_t n, const std::uint32_t *st, const std::uint32_t *cl, const double *wt,
+            const std::array<const double *, kMaxFields> &f, const std::array<double *, kMaxFields> &q, bool parallel) {
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::ptrdiff_t a = 0; a < n; ++a) {
+    std::array<double, M> s{};
+    for (std::uint32_t e = st[a]; e < st[a + 1]; ++e) {
+      const double w = wt[e];
+      const std::uint32_t c = cl[e];
+      for (std::size_t k = 0; k < M; ++k) s[k] += w * f[k][c];
+    }
+    for (std::size_t k = 0; k < M; ++k) q[k][a] = s[k];
+  }
+}
+
+// Calls f(std::integral_constant<std::size_t, m>{}) for m in 1..kMaxFields.
+template <class F>
+void with_count(std::size_t m, F &&f) {
+  switch (m) {
+    case 1: f(std::integral_constant<std::size_t, 1>{}); break;
+    case 2: f(std::integral_constant<std::size_t, 2>{}); break;
+    case 3: f(std::integral_constant<std::size_t, 3>{}); break;
+    case 4: f(std::integral_constant<std::size_t, 4>{}); break;
+    case 5: f(std::integral_constant<std::size_t, 5>{}); break;
+    case 6: f(std::integral_constant<std::size_t, 6>{}); break;
+    case 7: f(std::integral_constant<std::size_t, 7>{}); break;
+    default: f(std::integral_constant<std::size_t, 8>{}); break;
+  }
+}
+}  // namespace
+
 void Kernel::distribute(std::span<const double> q, std::span<double> out) const {
   distribute_fields({&q, 1}, {&out, 1});
 }
@@ -238,7 +294,6 @@ void Kernel::distribute(std::span<const double> q, std::span<double> out) const 
 // A scatter, serial: each cell receives its terms in particle order, entry order, as one
 // field at a time would give them.
 void Kernel::distribute_fields(std::span<const std::span<const double>> q, std::span<const std::span<double>> out) const {
-  constexpr std::size_t kMaxFields = 8;
   const std::size_t m = q.size();
   if (m == 0) return;
   if (m > kMaxFields || out.size() != m) throw std::logic_error("Kernel::distribute_fields: 1 to 8 fields, one output each");
@@ -248,18 +303,9 @@ void Kernel::distribute_fields(std::span<const std::span<const double>> q, std::
     v[k] = q[k].data();
     f[k] = out[k].data();
   }
-  const std::size_t n = start_.size() - 1;
-  const std::uint32_t *st = start_.data(), *cl = cell_.data();
-  const double *wt = w_.data();
-  for (std::size_t a = 0; a < n; ++a) {
-    std::array<double, kMaxFields> qa{};
-    for (std::size_t k = 0; k < m; ++k) qa[k] = v[k][a];
-    for (std::uint32_t e = st[a]; e < st[a + 1]; ++e) {
-      const double w = wt[e];
-      const std::uint32_t c = cl[e];
-      for (std::size_t k = 0; k < m; ++k) f[k][c] += w * qa[k];
-    }
-  }
+  with_count(m, [&](auto count) {
+    scatter<decltype(count)::value>(start_.size() - 1, start_.data(), cell_.data(), w_.data(), v, f);
+  });
   if (steps_ > 0)
     for (std::size_t k = 0; k < m; ++k) diffuse(out[k]);
 }
@@ -273,7 +319,6 @@ void Kernel::interpolate(std::span<const double> field, std::span<double> q) con
 // threads join only when the pass has the work for it (several fields of many particles).
 void Kernel::interpolate_fields(std::span<const std::span<const double>> fields,
                                 std::span<const std::span<double>> out) const {
-  constexpr std::size_t kMaxFields = 8;
   const std::size_t m = fields.size();
   if (m == 0) return;
   if (m > kMaxFields || out.size() != m) throw std::logic_error("Kernel::interpolate_fields: 1 to 8 fields, one output each");
@@ -290,19 +335,10 @@ void Kernel::interpolate_fields(std::span<const std::span<const double>> fields,
     }
   }
   const auto n = static_cast<std::ptrdiff_t>(start_.size() - 1);
-  const std::uint32_t *st = start_.data(), *cl = cell_.data();
-  const double *wt = w_.data();
   const bool parallel = m >= 3 && n >= static_cast<std::ptrdiff_t>(kParallelMinParticles);
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::ptrdiff_t a = 0; a < n; ++a) {
-    std::array<double, kMaxFields> s{};
-    for (std::uint32_t e = st[a]; e < st[a + 1]; ++e) {
-      const double w = wt[e];
-      const std::uint32_t c = cl[e];
-      for (std::size_t k = 0; k < m; ++k) s[k] += w * f[k][c];
-    }
-    for (std::size_t k = 0; k < m; ++k) q[k][a] = s[k];
-  }
+  with_count(m, [&](auto count) {
+    gather<decltype(count)::value>(n, start_.data(), cell_.data(), w_.data(), f, q, parallel);
+  });
 }
 
 // Explicit diffusion steps f += sum_axes alpha (f_+ - f) + alpha (f_- - f), a missing
