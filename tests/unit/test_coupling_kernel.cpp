@@ -230,7 +230,7 @@ std::vector<std::pair<int, double>> axis_reference(int n, double lo, double dx, 
 }
 
 // Particles spread over a grid with an offset origin and unequal cells, some outside it,
-// some larger than a cell.
+// some larger than a cell, some touching a cell face.
 ParticleStore particles_on(const Grid &g, int n, unsigned seed) {
   std::mt19937_64 rng(seed);
   ParticleStore p;
@@ -238,8 +238,14 @@ ParticleStore particles_on(const Grid &g, int n, unsigned seed) {
   for (int k = 0; k < n; ++k) {
     const double r = std::uniform_real_distribution<double>(0.05 * dmin, k % 50 == 0 ? 1.3 * dmin : 0.4 * dmin)(rng);
     double x[3];
-    for (std::size_t d = 0; d < 3; ++d)
+    for (std::size_t d = 0; d < 3; ++d) {
       x[d] = g.lo[d] + std::uniform_real_distribution<double>(-r, g.n[d] * g.dx[d] + r)(rng);
+      // some touch a cell face (the surface or the centre on it, to round-off)
+      const double face = g.lo[d] + (k % (g.n[d] + 1)) * g.dx[d];
+      if (k % 7 == 1) x[d] = face + r;
+      if (k % 7 == 2) x[d] = face - r;
+      if (k % 7 == 3) x[d] = face;
+    }
     p.add(x[0], x[1], x[2], r, 2500, static_cast<std::uint64_t>(k), 0);
   }
   return p;
