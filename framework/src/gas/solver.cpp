@@ -228,15 +228,6 @@ GasSolver::Impl::Impl(const GasSettings &settings) : s(settings) {
   update_outputs();
 }
 
-double GasSolver::Impl::face_eps(int a, const std::array<int, 3> &q, const std::vector<double> &e) const {
-  const auto ua = std::size_t(a);
-  std::array<int, 3> l = q, r = q;
-  l[ua] -= 1;
-  if (q[ua] == 0) return e[g.cell(r)];
-  if (q[ua] == g.n[ua]) return e[g.cell(l)];
-  return 0.5 * (e[g.cell(l)] + e[g.cell(r)]);
-}
-
 double GasSolver::Impl::boundary_velocity(int a, const std::array<int, 3> &q, double outlet_value) const {
   const auto ua = std::size_t(a);
   const int side = q[ua] == 0 ? 0 : 1;

@@ -226,7 +226,6 @@ struct GasSolver::Impl {
   // The velocity a boundary face of component a at face index q must have (walls,
   // inlets); outlets have none (zero normal gradient) and return the value passed.
   double boundary_velocity(int a, const std::array<int, 3> &q, double outlet_value) const;
-  double face_eps(int a, const std::array<int, 3> &q, const std::vector<double> &e) const;
 
   StepReport advance(double dt);
   void set_inlet_time(double t);

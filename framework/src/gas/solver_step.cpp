@@ -59,7 +59,8 @@ std::array<int, 3> cell_coords(const Grid &g, std::size_t c) {
 
 StepReport GasSolver::Impl::advance(double dt) {
   StepReport rep;
-  // face_eps of the old and new gas fraction, written out per face (the same sums)
+  // the gas fraction on the faces, old and new (the mean of the two cells; a boundary face
+  // takes its cell's)
   for (int a = 0; a < 3; ++a)
     with_axis(a, [&](auto axis) {
       constexpr int A = decltype(axis)::value;
