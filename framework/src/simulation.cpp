@@ -561,16 +561,17 @@ void Simulation::pair_pass_t(bool diagnose) {
           // Bridge life cycle: a bridge ruptures beyond the model's rupture distance; a
           // touching pair with liquid on a surface and no bridge gets one (applied after
           // the pass, so the films every thread reads stay fixed during it).
+          // Flags without short-circuits: having a bridge is a coin flip in a wet bed, a
+          // rupture or a formation is rare, so only the rare events branch.
           bool missing = false;
           for (std::size_t q = 0; q < k; ++q) {
             const double v = bbv[q];
-            if (v > 0) {
-              missing |= std::isnan(brd[q]);
-              // (a NaN distance ruptures too; the run stops below anyway)
-              if (!(bgap[q] <= brd[q])) S.rupts.push_back({bslot[q], bi[q], bj[q], v});
-            } else if (bgap[q] <= 0 && film[bi[q]] + (walls ? 0.0 : film[bj[q]]) > 0) {
-              S.forms.push_back({bslot[q], bi[q], bj[q], 0.0});
-            }
+            const bool bridged = v > 0;
+            const double films_q = film[bi[q]] + (walls ? 0.0 : film[bj[q]]);
+            missing |= bridged & std::isnan(brd[q]);
+            // (a NaN distance ruptures too; the run stops below anyway)
+            if (bridged & !(bgap[q] <= brd[q])) S.rupts.push_back({bslot[q], bi[q], bj[q], v});
+            if (!bridged & (bgap[q] <= 0) & (films_q > 0)) S.forms.push_back({bslot[q], bi[q], bj[q], 0.0});
           }
           if (missing)
             throw PluginError("cohesion model " + stages_[static_cast<std::size_t>(co_stage)].instance->label() +

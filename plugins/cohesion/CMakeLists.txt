@@ -1,3 +1,9 @@
 # Liquid-bridge (capillary + viscous lubrication) laws: one header per capillary law, the
 # shared per-pair machinery in bridge_pair.hpp, the tables in plugin.cpp.
 wetbed_add_plugin(wetbed_cohesion SOURCES plugin.cpp)
+# The bridge loop vectorises only when the compiler may evaluate both sides of a select
+# and call no libm for sqrt: no errno from sqrt (a NaN result is what the finiteness
+# check reports) and no floating-point traps (nothing here enables them). Neither changes
+# a computed value; without FMA contraction the AVX2 clone of the loop (bridge_pair.hpp)
+# computes the same values as the baseline one.
+target_compile_options(wetbed_cohesion PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)

@@ -20,10 +20,13 @@
 //    viscous force opposes v_t.
 #pragma once
 
+#include "pair_math.hpp"
+
 #include <wetbed/plugin_sdk.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 #include <string>
@@ -43,14 +46,26 @@ struct BridgeShape {
 
 enum class Rupture { lian, willett };
 
-// Rupture distance (m) of a bridge of volume V between spheres of Derjaguin radius R.
+// Rupture distance (m) of a bridge of volume V between spheres of Derjaguin radius R,
+// from c = V^(1/3) (std::cbrt on the scalar paths, cbrt_positive in the bridge loop):
 //   Lian et al. 1993 (Tang et al. 2017 Eq. 12-13): S_c = (1 + theta/2) V^(1/3)
 //   Willett et al. 2000 eq. 15: S_c = R (1 + theta/2) (V*^(1/3) + 0.1 V*^(2/3)), V* = V/R^3
-inline double rupture_distance(Rupture rule, double theta, double R, double V) {
-  const double c = std::cbrt(V);
-  if (rule == Rupture::lian) return (1.0 + 0.5 * theta) * c;
-  return (1.0 + 0.5 * theta) * (c + 0.1 * c * c / R);
+WB_BRIDGE_INLINE double rupture_distance(Rupture rule, double theta, double R, double c) {
+  const double k = 1.0 + 0.5 * theta;
+  return rule == Rupture::lian ? k * c : k * (c + 0.1 * c * c / R);
 }
+
+// The bridge loop's vector code for AVX2 machines next to the baseline, chosen at load
+// time. Both clones compute the same values: no FMA contraction (-ffp-contract=off) and
+// elementwise IEEE arithmetic only.
+#if defined(__x86_64__) && defined(__has_attribute)
+#if __has_attribute(target_clones) && !defined(WETBED_NO_TARGET_CLONES)
+#define WB_BRIDGE_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+#endif
+#ifndef WB_BRIDGE_CLONES
+#define WB_BRIDGE_CLONES
+#endif
 
 // Viscous lubrication (Reynolds normal, Goldman-Cox-Brenner tangential):
 //   F_n = 6 pi mu R_l^2 v_n / S,  F_t = 6 pi mu R_l v_t (8/15 ln(R_l/S) + 0.9588)
@@ -91,22 +106,22 @@ struct Lubrication {
   struct Coefficients {
     double normal, tangential;  // N s/m: F_n = normal v_n, F_t = -tangential v_t
   };
-  // The closed-form coefficients c_n, c_t at this gap.
-  Coefficients closed_form(double R, double gap) const {
+  // The coefficients for the pair's m_eff: over a step dt > 0, c_eff = c (1 - e^-x)/x with
+  // x = c dt/m_cap, written as (m_cap/dt)(1 - e^-x) (no division by x; exact at the
+  // small-x end), m_cap = m/z normal, (2/7) m/z tangential; at dt = 0 (eval) the closed
+  // form c. Branch-free and without libm calls (pair_math.hpp), so the bridge loop
+  // vectorises.
+  WB_BRIDGE_INLINE Coefficients at(double R, double gap, double m, double dt, double inv_dt) const {
     const double inv_S = 1.0 / std::max(gap, min_gap);
-    const double bracket = 8.0 / 15.0 * std::log(R * inv_S) + 0.9588;
-    return {six_pi_mu * R * R * inv_S, six_pi_mu * R * std::max(bracket, 0.0)};
-  }
-  // The coefficients over a step dt > 0 for the pair's m_eff: c_eff = c (1 - e^-x)/x with
-  // x = c dt/m_cap, written as (m_cap/dt)(1 - e^-x) (no division by x; expm1 keeps the
-  // small-x end exact), m_cap = m/z normal, (2/7) m/z tangential.
-  Coefficients over_step(double R, double gap, double m, double dt, double inv_dt) const {
-    const Coefficients c = closed_form(R, gap);
-    const double m_cap = m * inv_coordination, x_per_c = dt / m_cap;
+    const double bracket = 8.0 / 15.0 * log_positive(R * inv_S) + 0.9588;
+    const double cn = six_pi_mu * R * R * inv_S, ct = six_pi_mu * R * std::max(bracket, 0.0);
     constexpr double kTangentialMass = 2.0 / 7.0;
-    return {m_cap * inv_dt * -std::expm1(-c.normal * x_per_c),
-            kTangentialMass * m_cap * inv_dt *
-                -std::expm1(-c.tangential * x_per_c * (1.0 / kTangentialMass))};
+    const double m_cap = m * inv_coordination, x_per_c = dt / m_cap;
+    const double cn_step = m_cap * inv_dt * one_minus_exp_neg(cn * x_per_c);
+    const double ct_step =
+        kTangentialMass * m_cap * inv_dt * one_minus_exp_neg(ct * x_per_c * (1.0 / kTangentialMass));
+    const bool step = dt > 0.0;
+    return {step ? cn_step : cn, step ? ct_step : ct};
   }
 };
 
@@ -146,28 +161,21 @@ class BridgeModel {
                              "(the model declares WB_FIELD_BRIDGE)");
     // the per-batch options become template arguments: no per-pair test of them
     const bool lub = bp_.viscosity > 0.0;
-    const bool cache = b.hist && b.hist_stride >= kSlots;
-    auto with_cache = [&]<bool Wall, bool Lub>() {
-      cache ? run<Wall, Lub, true>(b) : run<Wall, Lub, false>(b);
-    };
     if (b.is_wall)
-      lub ? with_cache.template operator()<true, true>()
-          : with_cache.template operator()<true, false>();
+      lub ? run<true, true>(b) : run<true, false>(b);
     else
-      lub ? with_cache.template operator()<false, true>()
-          : with_cache.template operator()<false, false>();
+      lub ? run<false, true>(b) : run<false, false>(b);
   }
 
-  // History: the bridge volume and rupture distance of the last step, so the cube root
-  // of the rupture criterion is taken once per bridge, not once per step (it is a third
-  // of the cost of the cheaper laws). A pair's radii do not change; its volume is the key.
-  static constexpr size_t kSlots = 2;
+  // No history: the rupture distance is recomputed every step (a vectorised cube root is
+  // cheaper than carrying two more history slots through every candidate pair).
+  static constexpr size_t kSlots = 0;
 
   // The kernel sizes the neighbour range from the largest bridge the liquid allows.
   double bridge_range(double r_i, double r_j, double volume) const {
     if (!(volume > 0.0)) return 0.0;
     const double r_eff = r_j > 0.0 ? r_i * r_j / (r_i + r_j) : r_i;
-    return rupture_distance(bp_.rupture, bp_.theta, 2.0 * r_eff, volume);
+    return rupture_distance(bp_.rupture, bp_.theta, 2.0 * r_eff, std::cbrt(volume));
   }
 
   // No step bound (HUGE_VAL: the host lists none): the lubrication update is
@@ -186,47 +194,101 @@ class BridgeModel {
   const BridgeParams &params() const { return bp_; }
 
  private:
-  template <bool Wall, bool Lub, bool Cache>
+  // Per chunk of the batch: (1) the rupture distance of every bridge (vectorised); (2)
+  // the inputs of the bridges that act this step (gap not beyond S_c) compacted into
+  // contiguous columns, branch-free (having a bridge is a coin flip in a wet bed); (3) their forces, a loop without branches or
+  // calls that the compiler vectorises (the capillary law and the lubrication
+  // coefficients); (4) the forces added to the pairs.
+  static constexpr std::size_t kChunk = 256;
+  struct Columns {
+    double S[kChunk], V[kChunk], R[kChunk], rs[kChunk], r1[kChunk], r2[kChunk], m[kChunk];
+    double fcap[kChunk], cn[kChunk], ct[kChunk];
+    std::uint32_t at[kChunk];
+  };
+
+  template <bool Wall, bool Lub>
   void run(const wb_pair_batch &b) const {
-    const size_t n = b.n;
     const double *__restrict gap = b.gap;
     const double *__restrict vol = b.bridge_volume;
     const double *__restrict ri = b.rad_i;
     const double *__restrict rj = b.rad_j;
     const double *__restrict r_eff = b.r_eff;
+    const double *__restrict m_eff = b.m_eff;
     double *__restrict fn = b.fn;
     double *__restrict rupture = b.rupture_distance;
-    const double min_gap = bp_.min_gap;
-    const double inv_dt = b.dt > 0.0 ? 1.0 / b.dt : 0.0;
+    Columns c;
     bool finite = true;
-    for (size_t p = 0; p < n; ++p) {
-      const double V = vol[p];
-      if (!(V > 0.0)) continue;  // no bridge: no force
-      const BridgeShape s = shape<Wall>(ri[p], rj[p], r_eff[p]);
-      double Sc;
-      if constexpr (Cache) {
-        double *h = b.hist + p * b.hist_stride;
-        if (h[0] != V) {
-          h[0] = V;
-          h[1] = rupture_distance(bp_.rupture, bp_.theta, s.R, V);
-        }
-        Sc = h[1];
-      } else {
-        Sc = rupture_distance(bp_.rupture, bp_.theta, s.R, V);
+    for (std::size_t p0 = 0; p0 < b.n; p0 += kChunk) {
+      const std::size_t p1 = std::min(b.n, p0 + kChunk);
+      rupture_distances<Wall>(vol + p0, ri + p0, rj + p0, r_eff + p0, rupture + p0, p1 - p0);
+      std::size_t live = 0;
+      for (std::size_t p = p0; p < p1; ++p) {
+        const BridgeShape s = shape<Wall>(ri[p], rj[p], r_eff[p]);
+        c.at[live] = static_cast<std::uint32_t>(p);
+        c.S[live] = gap[p];
+        c.V[live] = vol[p];
+        c.R[live] = s.R;
+        c.rs[live] = s.r_small;
+        c.r1[live] = s.r1;
+        c.r2[live] = s.r2;
+        if constexpr (Lub) c.m[live] = m_eff[p];
+        // a NaN gap acts (and its NaN force stops the run below); beyond S_c the kernel
+        // ruptures the bridge
+        live += (vol[p] > 0.0) & !(gap[p] > rupture[p]);
       }
-      rupture[p] = Sc;
-      const double S = gap[p];
-      if (S > Sc) continue;  // ruptures this step
-      double f = -law_.force(s, std::max(S, min_gap), V);
-      if constexpr (Lub) f += lubricate<Wall>(b, p, S, inv_dt);
-      finite = finite && std::isfinite(f);
-      fn[p] += f;
+      forces<Wall, Lub>(c, live, b.dt);
+      for (std::size_t q = 0; q < live; ++q) {
+        const std::size_t p = c.at[q];
+        double f = -c.fcap[q];
+        if constexpr (Lub) {
+          f += c.cn[q] * b.vn[p];
+          b.ftx[p] -= c.ct[q] * b.vtx[p];
+          b.fty[p] -= c.ct[q] * b.vty[p];
+          b.ftz[p] -= c.ct[q] * b.vtz[p];
+          finite = finite && std::isfinite(c.ct[q]);
+        }
+        finite = finite && std::isfinite(f);
+        fn[p] += f;
+      }
     }
     if (!finite) report_non_finite(b);
   }
 
   template <bool Wall>
-  static BridgeShape shape(double r_i, double r_j, double r_eff) {
+  WB_BRIDGE_CLONES void rupture_distances(const double *__restrict vol, const double *__restrict ri,
+                                          const double *__restrict rj, const double *__restrict r_eff,
+                                          double *__restrict out, std::size_t n) const {
+    const Rupture rule = bp_.rupture;
+    const double theta = bp_.theta;
+    for (std::size_t p = 0; p < n; ++p) {
+      const bool bridge = vol[p] > 0.0;
+      // a stand-in volume for pairs without a bridge keeps the cube root off zero
+      const double root = cbrt_positive(bridge ? vol[p] : 1.0);
+      const double Sc = rupture_distance(rule, theta, shape<Wall>(ri[p], rj[p], r_eff[p]).R, root);
+      out[p] = bridge ? Sc : out[p];  // written for bridges only (a blend, no branch)
+    }
+  }
+
+  template <bool Wall, bool Lub>
+  WB_BRIDGE_CLONES void forces(Columns &c, std::size_t live, double dt) const {
+    const double min_gap = bp_.min_gap;
+    const double inv_dt = dt > 0.0 ? 1.0 / dt : 0.0;
+    // the lubrication radius from R = 2 r_eff (2 R_i for a wall): r_eff, or Tang's
+    // particle radius 2 r_eff (a wall keeps R_i)
+    const double lub_radius = bp_.lub.particle_radius && !Wall ? 1.0 : 0.5;
+    for (std::size_t q = 0; q < live; ++q) {
+      const BridgeShape s{c.R[q], c.rs[q], c.r1[q], c.r2[q]};
+      c.fcap[q] = law_.force(s, std::max(c.S[q], min_gap), c.V[q]);
+      if constexpr (Lub) {
+        const Lubrication::Coefficients k = bp_.lub.at(lub_radius * c.R[q], c.S[q], c.m[q], dt, inv_dt);
+        c.cn[q] = k.normal;
+        c.ct[q] = k.tangential;
+      }
+    }
+  }
+
+  template <bool Wall>
+  WB_BRIDGE_INLINE static BridgeShape shape(double r_i, double r_j, double r_eff) {
     if constexpr (Wall) {
       return {2.0 * r_i, r_i, 2.0 * r_i, 2.0 * r_i};
     } else {
@@ -235,34 +297,20 @@ class BridgeModel {
     }
   }
 
-  // Adds the tangential force to ft and returns the normal one (for fn). dt = 0 (eval)
-  // is the closed form.
-  template <bool Wall>
-  double lubricate(const wb_pair_batch &b, size_t p, double S, double inv_dt) const {
-    const Lubrication &l = bp_.lub;
-    const double R = l.radius(b.r_eff[p], Wall);
-    const Lubrication::Coefficients c = b.dt > 0.0
-                                            ? l.over_step(R, S, b.m_eff[p], b.dt, inv_dt)
-                                            : l.closed_form(R, S);
-    b.ftx[p] -= c.tangential * b.vtx[p];
-    b.fty[p] -= c.tangential * b.vty[p];
-    b.ftz[p] -= c.tangential * b.vtz[p];
-    return c.normal * b.vn[p];
-  }
-
   // Stops the run with the first offending pair (never hand NaN/inf to the integrator).
   void report_non_finite(const wb_pair_batch &b) const {
     for (size_t p = 0; p < b.n; ++p) {
-      if (std::isfinite(b.fn[p])) continue;
+      if (std::isfinite(b.fn[p] + b.ftx[p] + b.fty[p] + b.ftz[p])) continue;
       char msg[512];
       std::snprintf(msg, sizeof msg,
-                    "%s: non-finite bridge force %g on %s pair (%u, %u): gap %g m, bridge "
-                    "volume %g m^3, r_i %g m, r_j %g m, vn %g m/s",
-                    Law::kName, b.fn[p], b.is_wall ? "particle-wall" : "particle-particle",
+                    "%s: non-finite bridge force (fn %g, ft %g %g %g) on %s pair (%u, %u): gap "
+                    "%g m, bridge volume %g m^3, r_i %g m, r_j %g m, vn %g m/s",
+                    Law::kName, b.fn[p], b.ftx[p], b.fty[p], b.ftz[p], b.is_wall ? "particle-wall" : "particle-particle",
                     b.i[p], b.j[p], b.gap[p], b.bridge_volume[p], b.rad_i[p], b.rad_j[p],
                     b.vn[p]);
       throw wb::sdk::Failure(msg);
     }
+    throw wb::sdk::Failure(std::string(Law::kName) + ": non-finite bridge force");
   }
 
   BridgeParams bp_;

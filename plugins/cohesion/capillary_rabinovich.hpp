@@ -18,13 +18,13 @@ struct Meniscus {
   double q;   // 2V/(pi R) = (2d)^2 at contact
   double sw;  // S + sqrt(S^2 + q), so that 2d = q / sw
 };
-inline Meniscus meniscus(double R, double S, double V) {
+WB_BRIDGE_INLINE Meniscus meniscus(double R, double S, double V) {
   const double q = 2.0 * V / (kPi * R);
   return {q, S + std::sqrt(S * S + q)};
 }
 // Rabinovich's first term 2 pi R gamma cos(theta) / (1 + S/(2d)) = ... q / (q + S sw).
-inline double rabinovich_first_term(const BridgeParams &bp, double R, double S,
-                                    const Meniscus &m) {
+WB_BRIDGE_INLINE double rabinovich_first_term(const BridgeParams &bp, double R, double S,
+                                              const Meniscus &m) {
   return 2.0 * kPi * R * bp.gamma * bp.cos_theta * m.q / (m.q + S * m.sw);
 }
 
@@ -35,7 +35,7 @@ inline double rabinovich_first_term(const BridgeParams &bp, double R, double S,
 struct SinCos {
   double sin, cos;
 };
-inline SinCos sin_cos_filling_angle(double a, double x) {  // x = a^2
+WB_BRIDGE_INLINE SinCos sin_cos_filling_angle(double a, double x) {  // x = a^2
   // sin a = a sum_m (-1)^m x^m/(2m+1)!, cos a = sum_m (-1)^m x^m/(2m)!, m = 0 ... 8 (9)
   constexpr double s0 = 1.0, s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0,
                    s4 = 1.0 / 362880.0, s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0,
@@ -68,7 +68,7 @@ inline double rabinovich_first_term(const BridgeParams &bp, double R, double S, 
 struct Rabinovich {
   static constexpr const char *kName = "rabinovich";
   explicit Rabinovich(const BridgeParams &p) : bp(p) {}
-  double force(const BridgeShape &s, double S, double V) const {
+  WB_BRIDGE_INLINE double force(const BridgeShape &s, double S, double V) const {
     const Meniscus m = meniscus(s.R, S, V);
     // a^2 = 2 R d / R_s^2 = R q / (sw R_s^2), capped at (pi/2)^2; the square root is only
     // needed for sin(a) = a P(a^2), off the polynomial's path
@@ -86,7 +86,7 @@ struct Rabinovich {
 struct Lambert {
   static constexpr const char *kName = "lambert";
   explicit Lambert(const BridgeParams &p) : bp(p) {}
-  double force(const BridgeShape &s, double S, double V) const {
+  WB_BRIDGE_INLINE double force(const BridgeShape &s, double S, double V) const {
     return rabinovich_first_term(bp, s.R, S, meniscus(s.R, S, V));
   }
   const BridgeParams &bp;

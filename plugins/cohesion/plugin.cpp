@@ -114,7 +114,7 @@ const wb_knob kBridgeKnobs[] = {
 template <class Law>
 constexpr wb_model_desc bridge(const char *name, const char *doc) {
   return wb::sdk::pair_model<wb::cohesion::BridgeModel<Law>>(
-      WB_STAGE_COHESION, name, "1.0.0", doc, kBridgeParams, WB_FIELD_BRIDGE,
+      WB_STAGE_COHESION, name, "1.1.0", doc, kBridgeParams, WB_FIELD_BRIDGE,
       wb::cohesion::BridgeModel<Law>::kSlots, kBridgeKnobs,
       sizeof kBridgeKnobs / sizeof kBridgeKnobs[0]);
 }
