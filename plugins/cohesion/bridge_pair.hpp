@@ -201,7 +201,7 @@ class BridgeModel {
   // coefficients); (4) the forces added to the pairs.
   static constexpr std::size_t kChunk = 256;
   struct Columns {
-    double S[kChunk], V[kChunk], R[kChunk], rs[kChunk], r1[kChunk], r2[kChunk], m[kChunk];
+    double S[kChunk], V[kChunk], ri[kChunk], rj[kChunk], r_eff[kChunk], m[kChunk];
     double fcap[kChunk], cn[kChunk], ct[kChunk];
     std::uint32_t at[kChunk];
   };
@@ -223,14 +223,12 @@ class BridgeModel {
       rupture_distances<Wall>(vol + p0, ri + p0, rj + p0, r_eff + p0, rupture + p0, p1 - p0);
       std::size_t live = 0;
       for (std::size_t p = p0; p < p1; ++p) {
-        const BridgeShape s = shape<Wall>(ri[p], rj[p], r_eff[p]);
         c.at[live] = static_cast<std::uint32_t>(p);
         c.S[live] = gap[p];
         c.V[live] = vol[p];
-        c.R[live] = s.R;
-        c.rs[live] = s.r_small;
-        c.r1[live] = s.r1;
-        c.r2[live] = s.r2;
+        c.ri[live] = ri[p];
+        if constexpr (!Wall) c.rj[live] = rj[p];
+        c.r_eff[live] = r_eff[p];
         if constexpr (Lub) c.m[live] = m_eff[p];
         // a NaN gap acts (and its NaN force stops the run below); beyond S_c the kernel
         // ruptures the bridge
@@ -277,10 +275,11 @@ class BridgeModel {
     // particle radius 2 r_eff (a wall keeps R_i)
     const double lub_radius = bp_.lub.particle_radius && !Wall ? 1.0 : 0.5;
     for (std::size_t q = 0; q < live; ++q) {
-      const BridgeShape s{c.R[q], c.rs[q], c.r1[q], c.r2[q]};
+      // (the shape here, not in the compaction: a law's unused radii cost nothing)
+      const BridgeShape s = shape<Wall>(c.ri[q], Wall ? 0.0 : c.rj[q], c.r_eff[q]);
       c.fcap[q] = law_.force(s, std::max(c.S[q], min_gap), c.V[q]);
       if constexpr (Lub) {
-        const Lubrication::Coefficients k = bp_.lub.at(lub_radius * c.R[q], c.S[q], c.m[q], dt, inv_dt);
+        const Lubrication::Coefficients k = bp_.lub.at(lub_radius * s.R, c.S[q], c.m[q], dt, inv_dt);
         c.cn[q] = k.normal;
         c.ct[q] = k.tangential;
       }

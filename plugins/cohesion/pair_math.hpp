@@ -67,14 +67,16 @@ WB_BRIDGE_INLINE double log_positive(double y) {
   return e * ln2_hi + (e * ln2_lo + 2.0 * f * p);
 }
 
-// V^(1/3) for 1e-100 <= V <= 1e100 (a bridge volume in m^3; outside, the intermediate
-// cubes leave the double range). A first guess from the exponent bits (the
-// bits of V divided by 3, within 4 % of the root for any normal V), then two Halley steps
-// y <- y (y^3 + 2V)/(2 y^3 + V) (cubic convergence: 4e-2 -> 1e-5 -> 1e-15) and a Newton
-// step y <- y - (y^3 - V)/(3 y^2), which lands within an ulp or two of cbrt(V).
+// V^(1/3) for 1e-37 <= V <= 1e37 (a bridge volume in m^3; the seed is taken in single
+// precision). The seed: the float bits of V divided by 3 plus Kahan's constant, within
+// 4 % of the root (32-bit integer arithmetic: it vectorises, a 64-bit division would
+// not); then two Halley steps y <- y (y^3 + 2V)/(2 y^3 + V) (cubic convergence:
+// 4e-2 -> 1e-5 -> 1e-15) and a Newton step y <- y - (y^3 - V)/(3 y^2), which lands
+// within an ulp or two of cbrt(V).
 WB_BRIDGE_INLINE double cbrt_positive(double V) {
-  constexpr std::uint64_t kMagic = 0x2A9F7893782DA1CEull;  // (1023 - 1023/3) << 52, tuned
-  double y = std::bit_cast<double>(std::bit_cast<std::uint64_t>(V) / 3 + kMagic);
+  constexpr std::uint32_t kKahan = 709921077u;  // (127 - 127/3) 2^23, tuned
+  const std::uint32_t seed = std::bit_cast<std::uint32_t>(static_cast<float>(V)) / 3 + kKahan;
+  double y = static_cast<double>(std::bit_cast<float>(seed));
   double t = y * y * y;
   y = y * (t + 2.0 * V) / (2.0 * t + V);
   t = y * y * y;
