@@ -60,7 +60,7 @@ done
 import csv, json, os, statistics, sys
 out, nrep, t0, t1, threads, *labels = sys.argv[1:]
 nrep, span = int(nrep), float(t1) - float(t0)
-GROUPS = [("DEM pairs", lambda s: s == "pairs.kernel" or s.startswith(("contact.", "cohesion.", "rolling."))),
+GROUPS = [("DEM pairs", lambda s: s in ("pairs.kernel", "cohesion", "rolling") or s.startswith("contact.")),
           ("neighbour list", lambda s: s == "neighbour"),
           ("integrate", lambda s: s == "integrate"),
           ("void fraction", lambda s: s == "void_fraction"),
