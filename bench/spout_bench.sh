@@ -19,10 +19,19 @@
 # sum, and the gas + coupling share. Stage seconds are wall seconds of the stage; the
 # pair kernel's and the pair models' are summed over threads (summary.json "stages").
 #
+# From a checkpoint (cheaper: the spouting state without the first second each run): make
+# one with a window timing diagnostic opening after it, e.g.
+#   wetbed run configs/tang2017/single_spout_dry.json --out CK --threads 2 --set time.end=1.1 \
+#     --set 'effects.analysis=[{"model":"timing","start":1.0,"every":1e9,"window":true}]' \
+#     --set 'checkpoint={"every":0.99,"keep":1}'
+# then CHECKPOINT=CK T0=1.0 T1=1.1 bash bench/spout_bench.sh: each run resumes a copy of CK
+# (the scene, SCENE and SETS come from the checkpoint; --threads THREADS overrides its count).
+#
 # variables: T0 (1.0), T1 (1.2), THREADS (2), NREP (1), WETBED (build/bin/wetbed),
 #   BASELINE (unset: no A/B), SCENE (configs/tang2017/single_spout_dry.json),
 #   OUT (/tmp/wetbed_spout_bench), SETS (extra --set arguments, space separated, e.g.
-#   "neighbour.skin=0.001"), RESULTS (file to append the Markdown to; unset: stdout only)
+#   "neighbour.skin=0.001"), RESULTS (file to append the Markdown to; unset: stdout only),
+#   CHECKPOINT (unset: every run starts from the loose pack; see above)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -37,6 +46,7 @@ OUT="${OUT:-/tmp/wetbed_spout_bench}"
 die() { echo "spout_bench.sh: ERROR: $*" >&2; exit 1; }
 [[ -x "$WETBED" ]] || die "$WETBED not found: build first"
 [[ -z "${BASELINE:-}" || -x "$BASELINE" ]] || die "BASELINE=$BASELINE is not an executable"
+[[ -z "${CHECKPOINT:-}" || -d "${CHECKPOINT}/checkpoints" ]] || die "CHECKPOINT=$CHECKPOINT has no checkpoints/ folder"
 mkdir -p "$OUT"
 
 sets=(--set "time.end=$T1"
@@ -46,6 +56,13 @@ for s in ${SETS:-}; do sets+=(--set "$s"); done
 run() {  # run LABEL EXE
   local dir="$OUT/$1"
   rm -rf "$dir"
+  if [[ -n "${CHECKPOINT:-}" ]]; then  # a copy of the checkpoint's run, its outputs of the end removed
+    cp -r "$CHECKPOINT" "$dir"
+    rm -f "$dir/summary.json" "$dir"/timing.*
+    "$2" run --resume "$dir" --threads "$THREADS" --quiet >"$dir.log" 2>&1 ||
+      { cat "$dir.log" >&2; die "run $1 failed"; }
+    return
+  fi
   "$2" run "$SCENE" --out "$dir" --threads "$THREADS" --quiet "${sets[@]}" >"$dir.log" 2>&1 ||
     { cat "$dir.log" >&2; die "run $1 failed"; }
 }
