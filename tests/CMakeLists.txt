@@ -1,7 +1,8 @@
 # Test suite. Default run: every test without a long-study label. Labels:
 #   unit, plugin_loading, regression, verify (scene runs vs analytic results),
 #   accuracy and long (studies: excluded from the default run; ctest -L accuracy),
-#   sanitize (every test of a WETBED_SANITIZE build: CMakePresets.json asan-ubsan),
+#   (a WETBED_SANITIZE build, CMakePresets.json asan-ubsan, runs the same labels: its
+#   test preset excludes only accuracy|long|sdk),
 #   fuzz (libFuzzer runs of tests/fuzz, clang builds with WETBED_FUZZ only).
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -20,9 +21,6 @@ function(wetbed_add_test name)
   add_dependencies(${name} wetbed_cli wetbed_plugins)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
-  endif()
-  if(WETBED_SANITIZE)  # every test of a sanitizer build also carries the label `sanitize`
-    list(APPEND ARG_LABELS sanitize)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 120)
 endfunction()

@@ -4,6 +4,8 @@
 #   bash tools/setup.sh demo   packages, Release build in build/, then the demo scene
 #   bash tools/setup.sh test   packages, Release build in build/, then the default tests
 #                              (ctest -LE "accuracy|long"); exits with ctest's status
+#                              (with WETBED_SANITIZE_TESTS=1 also the asan-ubsan build in
+#                              build-asan/ and the suite under AddressSanitizer + UBSan)
 #
 # Every step is skipped when it is already done: packages that are installed are not
 # touched (apt-get runs only when something is missing), an existing build folder is
@@ -18,6 +20,9 @@
 #   WETBED_SKIP_PACKAGES=1 do not check packages at all (non-Debian systems; CMake then
 #                          reports what it cannot find)
 #   WETBED_JOBS            parallel build jobs (default: nproc)
+#   WETBED_SANITIZE_TESTS=1  `test` also builds the asan-ubsan preset and runs
+#                          `ctest --preset asan-ubsan` (not by default: it does not fit
+#                          CI's time, see README "Sanitizers, fuzzing, determinism")
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -39,7 +44,8 @@ usage: bash tools/setup.sh demo|test
   demo   install missing Debian packages, build wetbed (Release) into build/,
          run the demo scene and print where its outputs are
   test   install missing Debian packages, build wetbed (Release) into build/,
-         run the default test suite (ctest -LE "accuracy|long")
+         run the default test suite (ctest -LE "accuracy|long"); with
+         WETBED_SANITIZE_TESTS=1 then also the asan-ubsan build and its suite
 EOF
   exit 2
 }
@@ -173,6 +179,25 @@ run_tests() {
   return "$rc"
 }
 
+# The default suite again under AddressSanitizer + UBSan (CMakePresets.json asan-ubsan:
+# every test but the sdk one, see README "Sanitizers, fuzzing, determinism").
+run_sanitized_tests() {
+  cd "$ROOT"
+  local jobs="${WETBED_JOBS:-$(nproc)}"
+  say "configuring and building the asan-ubsan preset into build-asan/ ($jobs jobs)"
+  cmake --preset asan-ubsan || die "CMake configuration of the asan-ubsan preset failed (see above)"
+  cmake --build --preset asan-ubsan -j"$jobs" || die "the asan-ubsan build failed (see the compiler messages above)"
+  say "running the default tests under AddressSanitizer + UBSan: ctest --preset asan-ubsan"
+  local rc=0
+  ctest --preset asan-ubsan || rc=$?
+  if [[ $rc -eq 0 ]]; then
+    say "all tests passed under AddressSanitizer + UBSan"
+  else
+    printf '\nsetup.sh: ERROR: tests failed under the sanitizers (ctest exit %d); the finding is in their output above\n' "$rc" >&2
+  fi
+  return "$rc"
+}
+
 main() {
   [[ $# -eq 1 ]] || usage
   case "$1" in
@@ -181,7 +206,14 @@ main() {
   esac
   ensure_packages
   build
-  if [[ "$1" == demo ]]; then run_demo; else run_tests; fi
+  if [[ "$1" == demo ]]; then
+    run_demo
+    return
+  fi
+  local rc=0
+  run_tests || rc=$?
+  if [[ "${WETBED_SANITIZE_TESTS:-0}" == 1 ]]; then run_sanitized_tests || rc=$?; fi
+  return "$rc"
 }
 
 main "$@"

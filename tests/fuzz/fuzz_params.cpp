@@ -15,17 +15,23 @@
 #include <vector>
 
 namespace {
+// The registry lives as long as the process, beside the models taken from it (held by a
+// static pointer, so LeakSanitizer sees it reachable: the model pointers point inside it).
+struct Family {
+  wetbed::PluginRegistry registry;
+  std::vector<const wetbed::LoadedModel *> models;
+};
+
 const std::vector<const wetbed::LoadedModel *> &family_models() {
-  static const auto *v = [] {
-    auto *reg = new wetbed::PluginRegistry();
-    reg->load_directories({WETBED_FUZZ_PLUGIN_DIR});
-    auto *out = new std::vector<const wetbed::LoadedModel *>();
-    for (const wetbed::LoadedModel *m : reg->models())
-      if (m->family == WETBED_FUZZ_FAMILY) out->push_back(m);
-    if (out->empty()) __builtin_trap();  // the family's library did not load
-    return out;
+  static const Family *f = [] {
+    auto *fam = new Family();
+    fam->registry.load_directories({WETBED_FUZZ_PLUGIN_DIR});
+    for (const wetbed::LoadedModel *m : fam->registry.models())
+      if (m->family == WETBED_FUZZ_FAMILY) fam->models.push_back(m);
+    if (fam->models.empty()) __builtin_trap();  // the family's library did not load
+    return fam;
   }();
-  return *v;
+  return f->models;
 }
 }  // namespace
 

@@ -28,3 +28,9 @@ foreach(src ${_unit_tests})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/plugins/cohesion)
   endif()
 endforeach()
+# GCC 12 with -fsanitize=address reports Boost.PropertyTree's optional<size_t> as maybe
+# uninitialized (a false positive of the instrumented flow analysis; the release -Werror
+# build keeps the warning)
+if(WETBED_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(test_analysis_vtk.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
