@@ -359,21 +359,21 @@ namespace {
     default: std::memcpy(to, from, k * sizeof(double));
   }
 }
-// An out-of-range candidate loses its history. Most of them hold none (they left range
-// earlier or never touched), so only a pair that still holds some is written: no store
-// per candidate, and the one branch is on that rare event (the flags combine without
-// short-circuits: being in range is a coin flip in a dense bed).
-[[gnu::always_inline]] inline void drop_history_out_of_range(double *__restrict h, std::size_t k, bool in) {
-  bool held;
-  switch (k) {
-    case 0: return;
-    case 3: held = (h[0] != 0.0) | (h[1] != 0.0) | (h[2] != 0.0); break;
-    case 4: held = (h[0] != 0.0) | (h[1] != 0.0) | (h[2] != 0.0) | (h[3] != 0.0); break;
-    default:
-      held = false;
-      for (std::size_t s = 0; s < k; ++s) held |= h[s] != 0.0;
+// History of a candidate pair times 1 (in range) or 0 (out of range: it loses its
+// history), without a branch.
+inline void scale_slots(double *__restrict h, std::size_t k, double m) {
+  if (k == 3) {
+    h[0] *= m;
+    h[1] *= m;
+    h[2] *= m;
+  } else if (k == 4) {
+    h[0] *= m;
+    h[1] *= m;
+    h[2] *= m;
+    h[3] *= m;
+  } else {
+    for (std::size_t s = 0; s < k; ++s) h[s] *= m;
   }
-  if (!in & held) std::fill_n(h, k, 0.0);
 }
 }  // namespace
 
@@ -773,7 +773,10 @@ void Simulation::pair_pass_t(bool diagnose) {
           }
           bi[k] = static_cast<std::uint32_t>(a);
           bslot[k] = q;
-          drop_history_out_of_range(lhist + static_cast<std::size_t>(q) * stride, stride, in);
+          if constexpr (wet)  // an int-to-double conversion, not a branch on a coin flip
+            scale_slots(lhist + static_cast<std::size_t>(q) * stride, stride, static_cast<double>(static_cast<int>(in)));
+          else if (stride)
+            scale_slots(lhist + static_cast<std::size_t>(q) * stride, stride, in ? 1.0 : 0.0);
           k += in ? 1 : 0;
           in_range += in ? 1 : 0;
           if (k == kBatch) {
