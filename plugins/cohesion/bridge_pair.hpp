@@ -196,9 +196,9 @@ class BridgeModel {
  private:
   // Per chunk of the batch: (1) the rupture distance of every bridge (vectorised); (2)
   // the inputs of the bridges that act this step (gap not beyond S_c) compacted into
-  // contiguous columns, branch-free (having a bridge is a coin flip in a wet bed); (3) their forces, a loop without branches or
-  // calls that the compiler vectorises (the capillary law and the lubrication
-  // coefficients); (4) the forces added to the pairs.
+  // contiguous columns, branch-free (having a bridge is a coin flip in a wet bed); (3)
+  // their forces, a loop without branches or calls that the compiler vectorises (the
+  // capillary law and the lubrication coefficients); (4) the forces added to the pairs.
   static constexpr std::size_t kChunk = 256;
   struct Columns {
     double S[kChunk], V[kChunk], ri[kChunk], rj[kChunk], r_eff[kChunk], m[kChunk];
