@@ -433,9 +433,14 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
       error = cg_r.norm() / bnorm;
     } else {
       const double tol = std::min(s.tolerance * scale / bnorm, 1.0);
-      if (!pressure_analysed) bicg.analyzePattern(M.m);
+      // First use: compute = analyzePattern + factorize. Eigen 3.4's IncompleteLUT sets its
+      // info only when it factorizes, and BiCGSTAB::analyzePattern alone reads it
+      // uninitialised (UBSan: invalid ComputationInfo). Later steps reuse the ordering.
+      if (!pressure_analysed)
+        bicg.compute(M.m);
+      else
+        bicg.factorize(M.m);
       pressure_analysed = true;
-      bicg.factorize(M.m);
       bicg.setTolerance(tol);
       p_x = warm ? Eigen::VectorXd(bicg.solveWithGuess(p_rhs, last)) : Eigen::VectorXd(bicg.solve(p_rhs));
       ok = bicg.info() == Eigen::Success;
