@@ -100,9 +100,6 @@ struct Lubrication {
   double inv_coordination;  // 1/z
   bool particle_radius;     // Tang Eq. 10-11 reading
 
-  double radius(double r_eff, bool wall) const {
-    return particle_radius && !wall ? 2.0 * r_eff : r_eff;
-  }
   struct Coefficients {
     double normal, tangential;  // N s/m: F_n = normal v_n, F_t = -tangential v_t
   };
