@@ -125,7 +125,14 @@ bool apply_one(json &root, const std::vector<Step> &steps, const json &value,
   std::string at;  // normalised path of `node`
   for (const Step &s : steps) {
     if (node->is_array() && s.digits) {
-      const std::size_t idx = std::stoul(s.key);
+      const std::optional<std::size_t> parsed = detail::parse_index(s.key);
+      if (!parsed) {  // more digits than size_t holds: past the end of any array
+        issues.push_back({at + "[" + s.key + "]", value_text,
+                          "--set: index " + s.key + " is past the end of " + at + " (" +
+                              std::to_string(node->size()) + " elements)"});
+        return false;
+      }
+      const std::size_t idx = *parsed;
       const std::string next = detail::path_index(at, idx);
       if (idx == node->size()) node->push_back(nullptr);  // one past the end appends
       if (idx >= node->size()) {
@@ -140,8 +147,7 @@ bool apply_one(json &root, const std::vector<Step> &steps, const json &value,
       at = next;
       continue;
     }
-    const std::string next = s.bracket ? detail::path_index(at, std::stoul(s.key))
-                                       : detail::path_key(at, s.key);
+    const std::string next = s.bracket ? at + "[" + s.key + "]" : detail::path_key(at, s.key);
     if (s.bracket) {
       issues.push_back({next, value_text,
                         "--set: " + at + " is " +
@@ -205,6 +211,15 @@ json read_json_file(const std::string &path) {
 void apply_overrides(json &scene, const std::vector<std::string> &sets,
                      std::vector<Issue> &issues) {
   for (const std::string &set : sets) {
+    // Command-line bytes are not checked by any JSON parser: a string that is not UTF-8
+    // would make every later dump (this message, resolved.json) throw.
+    try {
+      (void)json(set).dump();
+    } catch (const json::type_error &) {
+      issues.push_back({"", json(set).dump(-1, ' ', false, json::error_handler_t::replace),
+                        "--set: not valid UTF-8 text"});
+      continue;
+    }
     const auto eq = set.find('=');
     if (eq == std::string::npos) {
       issues.push_back({"", json(set).dump(),

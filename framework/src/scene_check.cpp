@@ -2,6 +2,7 @@
 #include "scene_check.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <limits>
 
@@ -17,6 +18,14 @@ std::string path_key(const std::string &base, std::string_view key) {
 
 std::string path_index(const std::string &base, std::size_t i) {
   return base + "[" + std::to_string(i) + "]";
+}
+
+std::optional<std::size_t> parse_index(std::string_view digits) {
+  std::size_t i = 0;
+  const char *end = digits.data() + digits.size();
+  const auto [stop, ec] = std::from_chars(digits.data(), end, i);
+  if (digits.empty() || ec != std::errc() || stop != end) return std::nullopt;
+  return i;
 }
 
 std::string value_text(const json &v) {

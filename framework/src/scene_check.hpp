@@ -23,6 +23,9 @@ using nlohmann::json;
 // Paths use one style everywhere: "a.b[0].c".
 std::string path_key(const std::string &base, std::string_view key);
 std::string path_index(const std::string &base, std::size_t i);
+// An array index written in decimal digits; nullopt when it is not one or does not fit
+// size_t (std::stoul would throw out_of_range on "99999999999999999999").
+std::optional<std::size_t> parse_index(std::string_view digits);
 
 // A value as JSON text for an Issue, shortened when long (a list of 10^4 positions).
 std::string value_text(const json &v);

@@ -123,17 +123,14 @@ std::vector<std::string> path_steps(const std::string &path) {
   return steps;
 }
 
-bool is_index(const std::string &s) {
-  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
-}
-
 // The node at steps[0..count) below root, or null.
 json *walk(json &root, const std::vector<std::string> &steps, std::size_t count) {
   json *node = &root;
   for (std::size_t k = 0; k < count; ++k) {
     const std::string &s = steps[k];
-    if (node->is_array() && is_index(s) && std::stoul(s) < node->size()) {
-      node = &(*node)[std::stoul(s)];
+    const auto idx = node->is_array() ? detail::parse_index(s) : std::nullopt;
+    if (idx && *idx < node->size()) {
+      node = &(*node)[*idx];
     } else if (node->is_object() && node->contains(s)) {
       node = &(*node)[s];
     } else {
@@ -150,8 +147,9 @@ bool remove_path(json &root, const std::string &path) {
   json *parent = walk(root, steps, steps.size() - 1);
   if (!parent) return false;
   const std::string &last = steps.back();
-  if (parent->is_array() && is_index(last) && std::stoul(last) < parent->size()) {
-    parent->erase(std::stoul(last));
+  const auto idx = parent->is_array() ? detail::parse_index(last) : std::nullopt;
+  if (idx && *idx < parent->size()) {
+    parent->erase(*idx);
     return true;
   }
   return parent->is_object() && parent->erase(last) > 0;

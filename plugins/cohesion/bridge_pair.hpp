@@ -57,8 +57,9 @@ WB_BRIDGE_INLINE double rupture_distance(Rupture rule, double theta, double R, d
 
 // The bridge loop's vector code for AVX2 machines next to the baseline, chosen at load
 // time. Both clones compute the same values: no FMA contraction (-ffp-contract=off) and
-// elementwise IEEE arithmetic only.
-#if defined(__x86_64__) && defined(__has_attribute)
+// elementwise IEEE arithmetic only. GCC only: clang (14 at least, the fuzz preset's)
+// rejects target_clones on the member templates below, so a clang build has one clone.
+#if defined(__x86_64__) && defined(__has_attribute) && !defined(__clang__)
 #if __has_attribute(target_clones) && !defined(WETBED_NO_TARGET_CLONES)
 #define WB_BRIDGE_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif

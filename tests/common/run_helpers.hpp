@@ -30,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -83,6 +84,13 @@ inline CommandResult run_wetbed(const std::vector<std::string> &args, const std:
   while ((got = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, got);
   const int status = ::pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  // A sanitizer report in the child is a finding even where the test expects a non-zero
+  // exit (a bad-input test would otherwise pass on the sanitizer's abort).
+  // (UBSan, halting, prints only "FILE:LINE:COL: runtime error: ...", no summary line.)
+  static const std::regex ubsan_report(R"(:[0-9]+:[0-9]+: runtime error: )");
+  if (r.output.find("ERROR: AddressSanitizer") != std::string::npos ||
+      r.output.find("ERROR: LeakSanitizer") != std::string::npos || std::regex_search(r.output, ubsan_report))
+    throw std::runtime_error("sanitizer finding in " + cmd + ":\n" + r.output);
   return r;
 }
 

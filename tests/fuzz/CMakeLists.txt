@@ -12,6 +12,11 @@ foreach(fam cohesion drag)  # families that arrive with their plugins (and a cor
   endif()
 endforeach()
 set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+# `cmake --build --preset fuzz` builds this: the libFuzzer binaries and what they load,
+# not the CLI or the replay binaries.
+if(WETBED_FUZZ)
+  add_custom_target(fuzz_targets)
+endif()
 
 function(wetbed_fuzz_target name source corpus_dir family)
   foreach(kind replay fuzz)
@@ -24,6 +29,7 @@ function(wetbed_fuzz_target name source corpus_dir family)
     else()
       add_executable(${t} ${source})
       target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+      add_dependencies(fuzz_targets ${t})
     endif()
     target_link_libraries(${t} PRIVATE wetbed wetbed_warnings)
     target_compile_definitions(${t} PRIVATE WETBED_FUZZ_PLUGIN_DIR="${WETBED_PLUGIN_OUTPUT_DIR}"

@@ -379,6 +379,38 @@ TEST(SceneOverrides, BadPathsAreIssues) {
   EXPECT_EQ(j, original);
 }
 
+// Found by fuzz_scene: a --set whose bytes are not UTF-8 made the issue's own dump()
+// throw nlohmann's type_error (no InputError, no path). It is an issue now, and the scene
+// stays as it was; UTF-8 text other than ASCII is still taken.
+TEST(SceneOverrides, TextThatIsNotUtf8IsAnIssue) {
+  const json original = base_scene();
+  json j = original;
+  std::vector<Issue> issues;
+  apply_overrides(j, {"description=bad \xfc byte", "time.\xc3=1", "description=D\xc3\xbcse"}, issues);
+  ASSERT_EQ(issues.size(), 2u) << dump(issues);
+  for (const Issue &i : issues) {
+    EXPECT_TRUE(i.message.find("not valid UTF-8") != std::string::npos) << i.str();
+    EXPECT_NO_THROW((void)json(i.str()).dump());  // the message itself prints
+  }
+  EXPECT_EQ(j["description"], "D\xc3\xbcse");
+  j["description"] = original["description"];
+  EXPECT_EQ(j, original);
+}
+
+// Found by fuzz_scene: an index with more digits than size_t holds threw std::stoul's
+// out_of_range out of apply_overrides; it is past the end of any array.
+TEST(SceneOverrides, IndexTooLargeForSizeTIsAnIssue) {
+  const json original = base_scene();
+  json j = original;
+  std::vector<Issue> issues;
+  apply_overrides(j, {"particles[99999999999999999999999].count=1", "particles.18446744073709551616=1"}, issues);
+  ASSERT_EQ(issues.size(), 2u) << dump(issues);
+  EXPECT_EQ(issues[0].path, "particles[99999999999999999999999]");
+  for (const Issue &i : issues)
+    EXPECT_TRUE(i.message.find("past the end of particles (3 elements)") != std::string::npos) << i.str();
+  EXPECT_EQ(j, original);
+}
+
 TEST(SceneOverrides, LoadSceneReportsOverrideAndSceneIssuesTogether) {
   const fs::path dir = scratch("overrides");
   write(dir / "scene.json", base_scene().dump(2));
