@@ -34,7 +34,8 @@ usage:
   wetbed run SCENE [--out DIR] [--set PATH=VALUE ...] [--threads N] [--overwrite] [--quiet]
   wetbed run --resume DIR [--threads N] [--allow-changed-diagnostics] [--quiet]
   wetbed check SCENE [--set PATH=VALUE ...] [--print]
-  wetbed study STUDY [--out DIR] [--set PATH=VALUE ...] [--jobs N] [--threads N] [--only NAME,...] [--overwrite] [--print]
+  wetbed study STUDY [--out DIR] [--set PATH=VALUE ...] [--jobs N] [--threads N] [--only NAME,...]
+               [--overwrite | --keep-completed] [--print]
   wetbed plugins [--json] [--path DIR ...]
   wetbed describe MODEL [--json]
   wetbed eval KIND MODEL --set KEY=VALUE ... [--sweep KEY=START:STOP:N ...]
@@ -48,6 +49,8 @@ usage:
   --overwrite        allow writing into a folder that holds an earlier run
   --jobs N           study: variants run at once (default 1; threads per run = cores / N)
   --only NAME,...    study: run only these variants (repeatable; the others are not run)
+  --keep-completed   study: keep each variant whose folder holds a completed run of the
+                     same scene (an interrupted study continues), run the rest
   --print            check: the resolved scene; study: the expanded variants, nothing run
   --resume DIR       continue the run in DIR from its newest valid checkpoint (the scene,
                      plugins and thread count come from the checkpoint)
@@ -66,7 +69,7 @@ struct Args {
   std::vector<std::string> only;
   std::string out, resume;
   int threads = 0, jobs = 0;
-  bool json = false, overwrite = false, quiet = false, print = false;
+  bool json = false, overwrite = false, quiet = false, print = false, keep_completed = false;
   bool allow_changed_diagnostics = false;
 };
 
@@ -106,6 +109,7 @@ Args parse_args(int argc, char **argv) {
       (s == "--jobs" ? a.jobs : a.threads) = n;
     } else if (s == "--json") a.json = true;
     else if (s == "--overwrite") a.overwrite = true;
+    else if (s == "--keep-completed") a.keep_completed = true;
     else if (s == "--quiet") a.quiet = true;
     else if (s == "--print") a.print = true;
     else if (s.rfind("--", 0) == 0) throw InputError("unknown option '" + s + "'\n" + kUsage);
@@ -277,6 +281,7 @@ int cmd_study(const Args &a) {
   opt.jobs = a.jobs;
   opt.threads = a.threads;
   opt.overwrite = a.overwrite;
+  opt.keep_completed = a.keep_completed;
   opt.print = a.print;
   opt.quiet = a.quiet;
   opt.only = a.only;

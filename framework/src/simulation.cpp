@@ -8,6 +8,7 @@
 
 #include <omp.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -1461,6 +1462,12 @@ nlohmann::json Simulation::run() {
   s["particles_removed"] = removed_;
   s["threads"] = nthreads_;
   s["wall_seconds"] = loop_seconds;
+  {  // what the run cost on a shared machine: user + system time of this process, all threads
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    s["cpu_seconds"] = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  }
   s["particle_steps_per_second"] = loop_seconds > 0 ? particle_steps / loop_seconds : 0.0;
   s["neighbour_builds"] = nl_.builds();
   s["neighbour_pairs"] = nl_.particle_pairs().pairs();

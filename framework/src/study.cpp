@@ -104,6 +104,7 @@ struct Variant {
   double run_seconds = 0;  // the run process, start-up and outputs included
   double cpu_seconds = 0;  // its user + system time: what it cost on a shared machine
   json summary;            // summary.json of a completed run, else null
+  bool kept = false;       // completed by an earlier invocation (--keep-completed)
 };
 
 // ---- JSON paths for unset and for reading the base's value ---------------------------------
@@ -432,6 +433,13 @@ void run_variant(Variant &v, const std::string &exe, int threads) {
                                  "--threads", std::to_string(threads), "--quiet"},
                                 log, false, &v.cpu_seconds);
   v.run_seconds = seconds_since(t0);
+  // the costs only this process measured, for a later --keep-completed
+  try {
+    write_file_atomic((v.dir / "study_run.json").string(),
+                      json{{"run_seconds", v.run_seconds}, {"cpu_seconds", v.cpu_seconds}}.dump(2) + "\n");
+  } catch (const std::exception &e) {
+    spdlog::warn("{}: {}", (v.dir / "study_run.json").string(), e.what());
+  }
   if (WIFSIGNALED(status)) {
     v.exit_code = 128 + WTERMSIG(status);
     v.status = "killed by signal " + std::to_string(WTERMSIG(status));
@@ -458,6 +466,44 @@ void run_variant(Variant &v, const std::string &exe, int threads) {
   if (v.error.empty()) v.error = last_line(read_text(log));
   constexpr std::size_t kMaxError = 400;
   if (v.error.size() > kMaxError) v.error = v.error.substr(0, kMaxError - 3) + "...";
+}
+
+// --keep-completed: v's folder holds a completed run (summary.json) of exactly v's scene?
+// Then v keeps it. Its costs come from the study_run.json that the study that ran it
+// wrote, else from the run's own summary (wall time; CPU time when it recorded one).
+// A completed run of another scene is an error (it is not this variant's result); a
+// folder without a summary (a run that was killed) is rerun.
+bool keep_completed_run(Variant &v, std::vector<Issue> &issues) {
+  const fs::path summary = v.dir / "summary.json", scene = v.dir / "scene.json";
+  if (!fs::exists(summary)) return false;
+  json s, sc;
+  try {
+    s = json::parse(read_text(summary));
+    sc = json::parse(read_text(scene));
+  } catch (const std::exception &e) {
+    issues.push_back({"", v.dir.string(), "--keep-completed: the folder's summary.json or scene.json is unreadable (" +
+                                              std::string(e.what()) + "); pass --overwrite to rerun it"});
+    return false;
+  }
+  if (sc != v.scene) {
+    issues.push_back({"", v.dir.string(),
+                      "--keep-completed: the folder holds a completed run of another scene than variant '" + v.name +
+                          "' has now; pass --overwrite to rerun it, or another --out"});
+    return false;
+  }
+  v.summary = std::move(s);
+  v.kept = true;
+  v.status = exit_status_name(kExitOk);
+  v.exit_code = kExitOk;
+  v.run_seconds = v.summary.value("wall_seconds", NAN);
+  v.cpu_seconds = v.summary.value("cpu_seconds", NAN);
+  try {
+    const json r = json::parse(read_text(v.dir / "study_run.json"));
+    v.run_seconds = r.value("run_seconds", v.run_seconds);
+    v.cpu_seconds = r.value("cpu_seconds", v.cpu_seconds);
+  } catch (...) {  // run outside this study (or by an older one): the summary's figures
+  }
+  return true;
 }
 
 // ---- the table -----------------------------------------------------------------------------
@@ -992,21 +1038,27 @@ int run_study(const std::string &study_file, const StudyOptions &opt) {
   // ---- folders ----
   const fs::path out = fs::absolute(opt.out.empty() ? fs::path("out") / fs::path(study_file).stem()
                                                     : fs::path(opt.out));
+  if (opt.keep_completed && opt.overwrite)
+    throw InputError("--keep-completed keeps earlier runs and --overwrite replaces them: give one of the two");
   std::vector<std::string> taken;
+  std::vector<Issue> unkeepable;
   for (Variant &v : vs) {
     v.dir = out / v.name;
+    if (opt.keep_completed && keep_completed_run(v, unkeepable)) continue;
     for (const auto &m : kRunMarkers)
       if (fs::exists(v.dir / m)) {
         taken.push_back(v.dir.string());
         break;
       }
   }
-  if (!taken.empty() && !opt.overwrite)
+  if (!unkeepable.empty()) throw InputError(std::move(unkeepable));
+  if (!taken.empty() && !opt.overwrite && !opt.keep_completed)
     throw OutputError("the variant folder(s) " + detail::join(taken) +
-                      " hold an earlier run; pass --overwrite or another --out");
+                      " hold an earlier run; pass --overwrite, --keep-completed or another --out");
   for (const auto &d : taken) fs::remove_all(d);  // nothing stale may reach the table
   fs::create_directories(out);
   for (const Variant &v : vs) {
+    if (v.kept) continue;
     fs::create_directories(v.dir);
     write_file_atomic((v.dir / "scene.json").string(), v.scene.dump(2) + "\n");
   }
@@ -1038,6 +1090,15 @@ int run_study(const std::string &study_file, const StudyOptions &opt) {
   auto worker = [&] {
     for (std::size_t k; (k = next.fetch_add(1)) < vs.size();) {
       Variant &v = vs[k];
+      if (v.kept) {
+        const std::size_t n = ++done;
+        if (opt.quiet) continue;
+        std::lock_guard<std::mutex> lock(print_mutex);
+        std::printf("  [%zu/%zu] %s: kept (completed earlier in %s)\n", n, vs.size(), v.name.c_str(),
+                    v.dir.string().c_str());
+        std::fflush(stdout);
+        continue;
+      }
       try {
         run_variant(v, exe, threads);
       } catch (const std::exception &e) {

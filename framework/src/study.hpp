@@ -16,6 +16,8 @@ struct StudyOptions {
   int jobs = 0;                   // variants run at once (0: the study file's, else 1)
   int threads = 0;                // threads per run (0: the study file's, else cores / jobs)
   bool overwrite = false;         // replace earlier runs in the variant folders
+  bool keep_completed = false;    // keep a variant folder's completed run of the same scene
+                                  // (an interrupted study continues); rerun the others
   std::vector<std::string> only;  // run only these variants (empty: all)
   bool print = false;             // print the expanded variants and stop
   bool quiet = false;

@@ -160,6 +160,49 @@ TEST(Study, TwoVariantsGiveTwoRunFoldersAndATableOfObservablesCostAndErrors) {
   EXPECT_EQ(again.exit_code, 0) << again.output;
 }
 
+// An interrupted study continues: --keep-completed keeps a variant folder's completed run
+// of the same scene (its files untouched, its costs from the study that ran it) and runs
+// the rest (here e09, whose run was "killed": no summary); a completed run of another
+// scene is refused, not kept and not overwritten.
+TEST(Study, KeepCompletedContinuesAnInterruptedStudyAndRefusesAnotherScene) {
+  const json j = base_study();
+  const fs::path study = write_study("study_keep", j);
+  const fs::path out = study.parent_path() / "out";
+  auto r = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Table first = read_table(out / "study.csv");
+  const std::string e05_summary = wbtest::read_text(out / "e05" / "summary.json");
+  EXPECT_GT(wbtest::read_json(out / "e05" / "summary.json")["cpu_seconds"].get<double>(), 0.0);
+  fs::remove(out / "e09" / "summary.json");  // as a run killed before its end leaves it
+  fs::remove(out / "e05" / "run.log");       // a kept run is not rerun: this stays absent
+
+  r = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--keep-completed"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("e05: kept"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "e05" / "run.log"));
+  EXPECT_EQ(wbtest::read_text(out / "e05" / "summary.json"), e05_summary);
+  ASSERT_TRUE(fs::exists(out / "e09" / "summary.json"));  // rerun
+  const Table t = read_table(out / "study.csv");
+  ASSERT_EQ(t.rows.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) EXPECT_EQ(t.at(k, "status"), "completed");
+  // the kept variant's costs are those the first study measured; the errors are the same
+  for (const char *col : {"run_seconds [s]", "cpu_seconds [s]", "wall_seconds [s]", "energy.final_total"})
+    EXPECT_EQ(t.at(0, col), first.at(0, col)) << col;
+  EXPECT_EQ(t.at(1, "energy.final_total rel_err"), first.at(1, "energy.final_total rel_err"));
+
+  // the study file changed e05's scene: its completed run is not this variant's result
+  json changed = j;
+  changed["variants"][0]["set"]["effects.contact.normal.restitution"] = 0.6;
+  std::ofstream(study) << changed.dump(2);
+  r = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--quiet", "--keep-completed"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("another scene"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("e05"), std::string::npos) << r.output;
+  EXPECT_EQ(wbtest::read_text(out / "e05" / "summary.json"), e05_summary);
+  r = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--keep-completed", "--overwrite"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
 TEST(Study, ProductAndSweepExpandToNamedVariants) {
   json j = base_study();
   j.erase("variants");
