@@ -51,6 +51,16 @@ std::string parse_reason(const char *what) {
   return std::string(w);
 }
 
+// "[json.exception.out_of_range.406] number overflow parsing '1e400'" -> "the number
+// 1e400 is larger than a double holds"; nlohmann throws it (not a parse_error) for a
+// number literal past DBL_MAX. `number` gets the literal, to find it in the text.
+std::string overflow_reason(const char *what, std::string &number) {
+  const std::string_view w(what);
+  const auto open = w.find('\''), close = w.rfind('\'');
+  number = open != std::string_view::npos && close > open ? std::string(w.substr(open + 1, close - open - 1)) : "";
+  return "the number " + number + " is larger than a double holds";
+}
+
 // One step of an override path: an object key, or an array index ("[0]" or ".0").
 struct Step {
   std::string key;
@@ -205,6 +215,13 @@ json read_json_file(const std::string &path) {
     const auto [line, column] = line_column(text, e.byte);
     throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
                      parse_reason(e.what()));
+  } catch (const json::out_of_range &e) {  // found by fuzz_scene (there through --set)
+    std::string number;
+    const std::string reason = overflow_reason(e.what(), number);
+    const auto at = number.empty() ? std::string::npos : text.find(number);
+    if (at == std::string::npos) throw InputError(path + ": " + reason);
+    const auto [line, column] = line_column(text, at + 1);
+    throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + reason);
   }
 }
 
@@ -244,6 +261,10 @@ void apply_overrides(json &scene, const std::vector<std::string> &sets,
       value = json::parse(text);
     } catch (const json::parse_error &) {
       value = text;
+    } catch (const json::out_of_range &e) {
+      std::string number;
+      issues.push_back({path, json(text).dump(), "--set: " + overflow_reason(e.what(), number)});
+      continue;
     }
     json trial = scene;
     if (apply_one(trial, steps, value, value.dump(), issues)) scene = std::move(trial);

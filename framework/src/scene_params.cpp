@@ -168,7 +168,7 @@ json validate_model_params(const wb_model_desc &desc, const json &given,
     json def;
     try {
       def = json::parse(p.default_json);
-    } catch (const json::parse_error &) {
+    } catch (const json::exception &) {  // parse_error, or out_of_range for 1e400
       c.error(ppath, nullptr,
               "model '" + model + "' declares a default that is not JSON: " + p.default_json);
       continue;

@@ -411,6 +411,21 @@ TEST(SceneOverrides, IndexTooLargeForSizeTIsAnIssue) {
   EXPECT_EQ(j, original);
 }
 
+// Found by fuzz_scene: a --set number past DBL_MAX threw nlohmann's out_of_range (only
+// parse_error was caught, to take the text as a string).
+TEST(SceneOverrides, NumberPastDoubleIsAnIssue) {
+  const json original = base_scene();
+  json j = original;
+  std::vector<Issue> issues;
+  apply_overrides(j, {"time.end=1e1910", "time.dt=[1, -1e400]"}, issues);
+  ASSERT_EQ(issues.size(), 2u) << dump(issues);
+  EXPECT_EQ(issues[0].path, "time.end");
+  EXPECT_TRUE(issues[0].message.find("the number 1e1910 is larger than a double holds") != std::string::npos)
+      << issues[0].str();
+  EXPECT_TRUE(issues[1].message.find("the number -1e400 is larger") != std::string::npos) << issues[1].str();
+  EXPECT_EQ(j, original);
+}
+
 TEST(SceneOverrides, LoadSceneReportsOverrideAndSceneIssuesTogether) {
   const fs::path dir = scratch("overrides");
   write(dir / "scene.json", base_scene().dump(2));
@@ -452,6 +467,15 @@ TEST(SceneFiles, MalformedJsonGivesLineAndColumn) {
   } catch (const InputError &e) {
     ASSERT_EQ(e.issues().size(), 1u) << e.what();  // "x" in two different objects is fine
     EXPECT_NE(std::string(e.what()).find("key 'dt' appears twice"), std::string::npos) << e.what();
+  }
+  // a number past DBL_MAX: nlohmann throws out_of_range, not parse_error (found by fuzz_scene)
+  write(f, "{\n  \"time\": {\"end\": 1e400}\n}\n");
+  try {
+    read_json_file(f.string());
+    FAIL() << "expected InputError";
+  } catch (const InputError &e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(f.string() + ":2:19: the number 1e400 is larger than a double holds", 0), 0u) << what;
   }
   try {
     read_json_file((dir / "missing.json").string());
