@@ -30,7 +30,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -61,6 +60,23 @@ inline std::string shell_quote(const std::string &s) {
   return q + "'";
 }
 
+// UBSan, halting, prints only "FILE:LINE:COL: runtime error: ..." (no summary line).
+// (No std::regex: GCC 12 reports a false -Wmaybe-uninitialized in it under ASan.)
+inline bool has_ubsan_report(const std::string &out) {
+  const std::string tag = ": runtime error: ";
+  for (auto at = out.find(tag); at != std::string::npos; at = out.find(tag, at + 1)) {
+    std::size_t k = at, colons = 0;
+    while (colons < 2 && k > 0) {  // back over ":COL" and ":LINE"
+      std::size_t digits = 0;
+      while (k > 0 && out[k - 1] >= '0' && out[k - 1] <= '9') --k, ++digits;
+      if (digits == 0 || k == 0 || out[k - 1] != ':') break;
+      --k, ++colons;
+    }
+    if (colons == 2) return true;
+  }
+  return false;
+}
+
 struct CommandResult {
   int exit_code = -1;  // the process's exit status; -1 if it did not exit normally
   std::string output;  // stdout and stderr together
@@ -86,10 +102,8 @@ inline CommandResult run_wetbed(const std::vector<std::string> &args, const std:
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   // A sanitizer report in the child is a finding even where the test expects a non-zero
   // exit (a bad-input test would otherwise pass on the sanitizer's abort).
-  // (UBSan, halting, prints only "FILE:LINE:COL: runtime error: ...", no summary line.)
-  static const std::regex ubsan_report(R"(:[0-9]+:[0-9]+: runtime error: )");
   if (r.output.find("ERROR: AddressSanitizer") != std::string::npos ||
-      r.output.find("ERROR: LeakSanitizer") != std::string::npos || std::regex_search(r.output, ubsan_report))
+      r.output.find("ERROR: LeakSanitizer") != std::string::npos || has_ubsan_report(r.output))
     throw std::runtime_error("sanitizer finding in " + cmd + ":\n" + r.output);
   return r;
 }
