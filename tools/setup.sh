@@ -3,9 +3,10 @@
 #
 #   bash tools/setup.sh demo   packages, Release build in build/, then the demo scene
 #   bash tools/setup.sh test   packages, Release build in build/, then the default tests
-#                              (ctest -LE "accuracy|long"); exits with ctest's status
-#                              (with WETBED_SANITIZE_TESTS=1 also the asan-ubsan build in
-#                              build-asan/ and the suite under AddressSanitizer + UBSan)
+#                              (ctest -LE "accuracy|long"), then the asan-ubsan build in
+#                              build-asan/ and the suite under AddressSanitizer + UBSan
+#                              (WETBED_SANITIZE_TESTS=0 skips that stage); exits non-zero
+#                              when either suite fails
 #
 # Every step is skipped when it is already done: packages that are installed are not
 # touched (apt-get runs only when something is missing), an existing build folder is
@@ -20,9 +21,9 @@
 #   WETBED_SKIP_PACKAGES=1 do not check packages at all (non-Debian systems; CMake then
 #                          reports what it cannot find)
 #   WETBED_JOBS            parallel build jobs (default: nproc)
-#   WETBED_SANITIZE_TESTS=1  `test` also builds the asan-ubsan preset and runs
-#                          `ctest --preset asan-ubsan` (not by default: it does not fit
-#                          CI's time, see README "Sanitizers, fuzzing, determinism")
+#   WETBED_SANITIZE_TESTS=0  `test` skips the asan-ubsan build and `ctest --preset
+#                          asan-ubsan` (on by default: about 25 of CI's 90 minutes on two
+#                          cores, see README "Sanitizers, fuzzing, determinism")
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -44,8 +45,8 @@ usage: bash tools/setup.sh demo|test
   demo   install missing Debian packages, build wetbed (Release) into build/,
          run the demo scene and print where its outputs are
   test   install missing Debian packages, build wetbed (Release) into build/,
-         run the default test suite (ctest -LE "accuracy|long"); with
-         WETBED_SANITIZE_TESTS=1 then also the asan-ubsan build and its suite
+         run the default test suite (ctest -LE "accuracy|long"), then the
+         asan-ubsan build and its suite (WETBED_SANITIZE_TESTS=0: not that stage)
 EOF
   exit 2
 }
@@ -212,7 +213,11 @@ main() {
   fi
   local rc=0
   run_tests || rc=$?
-  if [[ "${WETBED_SANITIZE_TESTS:-0}" == 1 ]]; then run_sanitized_tests || rc=$?; fi
+  if [[ "${WETBED_SANITIZE_TESTS:-1}" != 0 ]]; then
+    run_sanitized_tests || rc=$?
+  else
+    say "WETBED_SANITIZE_TESTS=0: not building or running the AddressSanitizer + UBSan suite"
+  fi
   return "$rc"
 }
 
