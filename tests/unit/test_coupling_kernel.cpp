@@ -203,9 +203,11 @@ TEST(CouplingKernel, GaussianWeightsFollowTheNormalDistribution) {
 
 // The weights of one particle along one axis from coupling.hpp's formulas: the cells the
 // particle (or 4 Gaussian widths) reaches, floor-and-clamp cell index, end cells extended
-// to infinity, empty cells dropped, renormalised; one cell gets weight 1.
+// to infinity, empty cells dropped, renormalised; one cell gets weight 1. The kernel
+// multiplies by 1/dx, 1/r and 1/sum instead of dividing (its build's hot path); so does
+// this reference, so that the comparison stays bitwise.
 std::vector<std::pair<int, double>> axis_reference(int n, double lo, double dx, double x, double r, const Case &c) {
-  auto cell = [&](double y) { return static_cast<int>(std::clamp(std::floor((y - lo) / dx), 0.0, n - 1.0)); };
+  auto cell = [&](double y) { return static_cast<int>(std::clamp(std::floor((y - lo) * (1.0 / dx)), 0.0, n - 1.0)); };
   if (c.scheme == Scheme::pcm) return {{cell(x), 1.0}};
   const bool gauss = c.scheme == Scheme::smoothed && c.smooth == Smooth::gaussian;
   const double reach = gauss ? 4.0 * c.width : r;
@@ -220,12 +222,13 @@ std::vector<std::pair<int, double>> axis_reference(int n, double lo, double dx, 
   double sum = 0;
   for (int i = i0; i <= i1; ++i) {
     const double a0 = i == 0 ? -HUGE_VAL : lo + i * dx, a1 = i == n - 1 ? HUGE_VAL : lo + (i + 1) * dx;
-    const double v = gauss ? Phi((a1 - x) / c.width) - Phi((a0 - x) / c.width) : F((a1 - x) / r) - F((a0 - x) / r);
+    const double v = gauss ? Phi((a1 - x) / c.width) - Phi((a0 - x) / c.width)
+                           : F((a1 - x) * (1.0 / r)) - F((a0 - x) * (1.0 / r));
     if (v <= 0) continue;
     out.emplace_back(i, v);
     sum += v;
   }
-  for (auto &e : out) e.second /= sum;
+  for (auto &e : out) e.second *= 1.0 / sum;
   return out;
 }
 

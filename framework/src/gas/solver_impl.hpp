@@ -194,7 +194,7 @@ struct GasSolver::Impl {
   std::array<std::vector<double>, 3> diag;    // rho eps_old/dt + k per face (per volume)
   std::array<std::vector<double>, 3> coef;    // pressure coefficient eps_m / a_P per face
   std::array<MomentumMatrix, 3> mom;
-  std::array<Eigen::VectorXd, 3> mom_rhs, mom_x;
+  std::array<Eigen::VectorXd, 3> mom_rhs, mom_x, mom_diag;
   std::array<Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor, int>,
                              Eigen::DiagonalPreconditioner<double>>, 3> mom_solver;
   PressureMatrix pm;
@@ -207,7 +207,7 @@ struct GasSolver::Impl {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Lower, Eigen::AMDOrdering<int>> chol;
   std::vector<double> chol_values;
   int last_iterations = 0;
-  Eigen::VectorXd cg_r, cg_z, cg_p, cg_q;
+  Eigen::VectorXd cg_r, cg_z, cg_p, cg_q, cg_r0;
   Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::IncompleteLUT<double, int>> bicg;
   bool pressure_analysed = false;
   double velocity_scale = 0;  // this step's largest velocity (momentum solves' residual floor)
@@ -234,7 +234,7 @@ struct GasSolver::Impl {
   void assemble_momentum_axis(double dt);
   void solve_momentum(int a, StepReport &rep);
   void project(double dt, StepReport &rep);
-  int pcg(double threshold, Eigen::VectorXd &x, bool &converged);
+  int pcg(double threshold, Eigen::VectorXd &x, const Eigen::VectorXd &r0, bool &converged);
   void factorize_pressure(StepReport *rep);
   void update_outputs();
   void check_finite(const char *stage) const;

@@ -88,6 +88,7 @@ StepReport GasSolver::Impl::advance(double dt) {
   if (s.viscosity > 0) {
     const std::size_t nx = std::size_t(g.n[0]), ny = std::size_t(g.n[1]);
     const double *u0 = u[0].data(), *u1 = u[1].data(), *u2 = u[2].data();
+    const double inv_h[3] = {1.0 / g.h[0], 1.0 / g.h[1], 1.0 / g.h[2]};
     std::size_t i = 0;
     for (int iz = 0; iz < g.n[2]; ++iz)
       for (int iy = 0; iy < g.n[1]; ++iy)
@@ -97,9 +98,9 @@ StepReport GasSolver::Impl::advance(double dt) {
           const std::size_t f1 = std::size_t(ix) + nx * (std::size_t(iy) + (ny + 1) * std::size_t(iz));
           const std::size_t f2 = i;
           double du[3], div = 0;
-          du[0] = (u0[f0 + 1] - u0[f0]) / g.h[0];
-          du[1] = (u1[f1 + nx] - u1[f1]) / g.h[1];
-          du[2] = (u2[f2 + nx * ny] - u2[f2]) / g.h[2];
+          du[0] = (u0[f0 + 1] - u0[f0]) * inv_h[0];
+          du[1] = (u1[f1 + nx] - u1[f1]) * inv_h[1];
+          du[2] = (u2[f2 + nx * ny] - u2[f2]) * inv_h[2];
           for (int d = 0; d < 3; ++d) div += du[d];
           for (int d = 0; d < 3; ++d) tau_c[std::size_t(d)][i] = s.viscosity * eps[i] * (du[d] - 2.0 / 3.0 * div);
         }
@@ -153,7 +154,16 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
   Eigen::VectorXd &b = mom_rhs[ua];
   const double rho = s.density, mu = s.viscosity;
   const bool conv = s.convection, model_a = s.model == 'A';
-  const double ha = g.h[ua];
+  // the grid's and the step's constants as factors: a division per term and face was a
+  // third of the assembly's time
+  const double rho_dt = rho / dt;
+  std::array<double, 3> inv_h{}, mu_h2{}, half_rho_h{};
+  for (std::size_t d = 0; d < 3; ++d) {
+    inv_h[d] = 1.0 / g.h[d];
+    mu_h2[d] = mu / (g.h[d] * g.h[d]);
+    half_rho_h[d] = conv ? 0.5 * rho / g.h[d] : 0.0;
+  }
+  const double inv_ha = inv_h[ua], mu_h2a = mu_h2[ua], half_rho_ha = half_rho_h[ua];
   const std::vector<double> &ua_old = u[ua], &tau_a = tau_c[ua], &phi_a = phi[ua];
   // index strides: of this component's faces (fs), of the cells (cs), of each
   // component's faces (fsd[d]) so that neighbours are offsets, not index arithmetic
@@ -183,26 +193,26 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
     const double e_new = 0.5 * (eps[cL] + eps[cR]);
     // the time and exchange part of the diagonal is also the pressure correction's
     // coefficient (SIMPLEC-like: the neighbour terms cancel against the full diagonal)
-    const double a_time = rho * e_old / dt + 0.5 * (k[cL] + k[cR]);
+    const double a_time = rho_dt * e_old + 0.5 * (k[cL] + k[cR]);
     double aP = a_time;
-    double rhs = rho * e_old * ua_old[r] / dt;
+    double rhs = rho_dt * e_old * ua_old[r];
 
     // along a: the control-volume faces are the cell centres L and R
     {
-      const double Fp = conv ? rho * 0.5 * (phi_a[r] + phi_a[r + fs[ua]]) / ha : 0.0;
-      const double Fm = conv ? -rho * 0.5 * (phi_a[r - fs[ua]] + phi_a[r]) / ha : 0.0;
-      const double ap = mu * eps[cR] / (ha * ha) + std::max(-Fp, 0.0);
-      const double am = mu * eps[cL] / (ha * ha) + std::max(-Fm, 0.0);
+      const double Fp = half_rho_ha * (phi_a[r] + phi_a[r + fs[ua]]);
+      const double Fm = -half_rho_ha * (phi_a[r - fs[ua]] + phi_a[r]);
+      const double ap = mu_h2a * eps[cR] + std::max(-Fp, 0.0);
+      const double am = mu_h2a * eps[cL] + std::max(-Fm, 0.0);
       aP += ap + am;
       val[rp[slot_of(a, +1)]] = -ap;
       val[rp[slot_of(a, -1)]] = -am;
     }
-    double stress = mu > 0 ? (tau_a[cR] - tau_a[cL]) / ha : 0.0;
+    double stress = mu > 0 ? (tau_a[cR] - tau_a[cL]) * inv_ha : 0.0;
     // tangential directions: the control-volume faces lie on the edges of the grid
     for (int d = 0; d < 3; ++d) {
       if (d == a) continue;
       const auto ud = std::size_t(d);
-      const double hd = g.h[ud];
+      const double inv_hd = inv_h[ud], mu_h2d = mu_h2[ud], half_rho_hd = half_rho_h[ud];
       const auto &fd = fsd[ud];
       const std::vector<double> &phi_d = phi[ud], &u_d = u[ud];
       // the d-faces on the low side of cells L and R
@@ -217,15 +227,15 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
           const std::size_t cLn = sgn > 0 ? cL + cs[ud] : cL - cs[ud], cRn = sgn > 0 ? cR + cs[ud] : cR - cs[ud];
           const double e_edge = 0.25 * (eps[cL] + eps[cR] + eps[cLn] + eps[cRn]);
           // eps mu du_d/dx_a on this edge (explicit)
-          edge_stress[side] = mu * e_edge * (u_d[fR + off] - u_d[fL + off]) / ha;
-          const double F = conv ? sgn * rho * 0.5 * (phiL + phiR) / hd : 0.0;
-          const double anb = mu * e_edge / (hd * hd) + std::max(-F, 0.0);
+          edge_stress[side] = mu * e_edge * (u_d[fR + off] - u_d[fL + off]) * inv_ha;
+          const double F = sgn * half_rho_hd * (phiL + phiR);
+          const double anb = mu_h2d * e_edge + std::max(-F, 0.0);
           aP += anb;
           val[rp[slot_of(d, sgn)]] = -anb;
           continue;
         }
         // a domain face: each half of the control-volume face takes its own cell's boundary
-        edge_stress[side] = mu * 0.5 * (eps[cL] + eps[cR]) * (u_d[fR + off] - u_d[fL + off]) / ha;
+        edge_stress[side] = mu * 0.5 * (eps[cL] + eps[cR]) * (u_d[fR + off] - u_d[fL + off]) * inv_ha;
         const int fid = 2 * d + side;
         std::array<int, 3> L = q;
         L[ua] -= 1;
@@ -236,13 +246,13 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
           const Boundary bk = boundary(fid, *half[hlf]);
           if (bk != Boundary::no_slip && bk != Boundary::inlet) continue;  // zero stress / gradient
           // tangential velocity 0 on the face: ghost at h/2; inflow carries u = 0
-          const double F = conv ? sgn * rho * 0.5 * phis[hlf] / hd : 0.0;
-          aP += mu * eps[cells[hlf]] / (hd * hd) + std::max(-F, 0.0);
+          const double F = sgn * half_rho_hd * phis[hlf];
+          aP += mu_h2d * eps[cells[hlf]] + std::max(-F, 0.0);
         }
       }
-      stress += (edge_stress[1] - edge_stress[0]) / hd;
+      stress += (edge_stress[1] - edge_stress[0]) * inv_hd;
     }
-    rhs -= (model_a ? e_new : 1.0) * (p[cR] - p[cL]) / ha;
+    rhs -= (model_a ? e_new : 1.0) * (p[cR] - p[cL]) * inv_ha;
     rhs += e_new * rho * s.gravity[ua];
     rhs += 0.5 * (src[ua][cL] + src[ua][cR]);
     rhs += stress;
@@ -258,7 +268,13 @@ void GasSolver::Impl::solve_momentum(int a, StepReport &rep) {
   const Eigen::VectorXd &b = mom_rhs[ua];
   // Relative residual with a floor: a component that is nearly zero (v in a column) is
   // solved to tolerance x (its diagonal times the flow's velocity scale), not to round-off.
-  const double bnorm = b.norm(), scale = std::max(bnorm, mom[ua].m.diagonal().norm() * velocity_scale);
+  // the diagonal from the stencil's known positions (SparseMatrix::diagonal() searches
+  // every row), then Eigen's norm as before
+  const MomentumMatrix &M = mom[ua];
+  Eigen::VectorXd &dg = mom_diag[ua];
+  dg.resize(M.m.rows());
+  for (Eigen::Index r = 0; r < dg.size(); ++r) dg[r] = M.m.valuePtr()[M.pos[std::size_t(r) * 7]];
+  const double bnorm = b.norm(), scale = std::max(bnorm, dg.norm() * velocity_scale);
   if (bnorm == 0) {
     std::fill(ustar[ua].begin(), ustar[ua].end(), 0.0);
     return;
@@ -295,12 +311,12 @@ void GasSolver::Impl::factorize_pressure(StepReport *rep) {
   if (rep) ++rep->factorizations;
 }
 
-// Preconditioned conjugate gradients on the pressure matrix from the guess in x until the
-// residual norm is <= threshold. Returns the iterations; converged false when
-// max_iterations ran out (or a breakdown).
-int GasSolver::Impl::pcg(double threshold, Eigen::VectorXd &x, bool &converged) {
+// Preconditioned conjugate gradients on the pressure matrix from the guess in x, whose
+// residual p_rhs - A x is r0, until the residual norm is <= threshold. Returns the
+// iterations; converged false when max_iterations ran out (or a breakdown).
+int GasSolver::Impl::pcg(double threshold, Eigen::VectorXd &x, const Eigen::VectorXd &r0, bool &converged) {
   const auto &A = pm.m;
-  cg_r = p_rhs - A * x;
+  cg_r = r0;
   converged = cg_r.norm() <= threshold;
   if (converged) return 0;
   cg_z = chol.solve(cg_r);
@@ -371,29 +387,36 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
     return std::array<std::size_t, 3>{std::size_t(ix) + (nx + 1) * (std::size_t(iy) + ny * std::size_t(iz)),
                                       std::size_t(ix) + nx * (std::size_t(iy) + (ny + 1) * std::size_t(iz)), c};
   };
+  // factors instead of a division per face (as in the momentum assembly)
+  const double inv_dt = 1.0 / dt;
+  std::array<double, 3> inv_h{}, inv_h2{};
+  for (std::size_t d = 0; d < 3; ++d) {
+    inv_h[d] = 1.0 / g.h[d];
+    inv_h2[d] = 1.0 / (g.h[d] * g.h[d]);
+  }
   std::size_t ci = 0;  // the cell index
   for (int iz = 0; iz < g.n[2]; ++iz)
     for (int iy = 0; iy < g.n[1]; ++iy)
       for (int ix = 0; ix < g.n[0]; ++ix, ++ci) {
         const std::array<int, 3> q{ix, iy, iz};
         const std::array<std::size_t, 3> flo = low_faces(ix, iy, iz, ci);
-        const double ddt = (eps[ci] - eps_old[ci]) / dt;
+        const double ddt = (eps[ci] - eps_old[ci]) * inv_dt;
         ddt_max = std::max(ddt_max, std::abs(ddt));
         double rhs = -ddt, mcc = 0;
         for (int d = 0; d < 3; ++d) {
           const auto ud = std::size_t(d);
-          const double hd = g.h[ud];
+          const double inv_hd = inv_h[ud], inv_hd2 = inv_h2[ud];
           for (int sgn = -1; sgn <= 1; sgn += 2) {
             const int fqd = q[ud] + (sgn > 0 ? 1 : 0);
             const std::size_t f = sgn > 0 ? flo[ud] + fst[ud] : flo[ud];
             const double ef = eps_f[ud][f];
-            rhs -= sgn * ef * ustar[ud][f] / hd;
+            rhs -= sgn * ef * ustar[ud][f] * inv_hd;
             if (fqd > 0 && fqd < g.n[ud]) {
-              const double w = ef * coef[ud][f] / (hd * hd);
+              const double w = ef * coef[ud][f] * inv_hd2;
               mcc += w;
               M.at(ci, slot_of(d, sgn)) = -w;
             } else if (coef[ud][f] > 0) {  // an outlet face: Dirichlet at distance h/2
-              const double w = 2.0 * ef * coef[ud][f] / (hd * hd);
+              const double w = 2.0 * ef * coef[ud][f] * inv_hd2;
               mcc += w;
               rhs += w * outlet_delta(d, sgn, q);
             }
@@ -415,19 +438,21 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
   if (bnorm == 0) {
     p_x.setZero();
   } else {
-    // warm start from the last increment when it is the better guess
-    const bool warm = (p_rhs - M.m * last).norm() < bnorm;
+    // warm start from the last increment when it is the better guess (its residual is
+    // the CG's first one: one product fewer; from zero the residual is p_rhs itself)
+    cg_r0 = p_rhs - M.m * last;
+    const bool warm = cg_r0.norm() < bnorm;
     if (s.linear_solver == "cg") {
       if (!pressure_analysed) chol.analyzePattern(M.m);
       pressure_analysed = true;
       const bool fresh = chol_values.empty() || last_iterations > s.pressure_refactor_iterations;
       if (fresh) factorize_pressure(&rep);
       if (warm) p_x = last; else p_x.setZero();
-      iterations = pcg(s.tolerance * scale, p_x, ok);
+      iterations = pcg(s.tolerance * scale, p_x, warm ? cg_r0 : p_rhs, ok);
       if (!ok && !fresh) {  // a stale preconditioner: refresh it and try once more
         factorize_pressure(&rep);
         if (warm) p_x = last; else p_x.setZero();
-        iterations += pcg(s.tolerance * scale, p_x, ok);
+        iterations += pcg(s.tolerance * scale, p_x, warm ? cg_r0 : p_rhs, ok);
       }
       last_iterations = iterations;
       error = cg_r.norm() / bnorm;
@@ -470,18 +495,18 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
     with_axis(a, [&](auto axis) {
       constexpr int A = decltype(axis)::value;
       const int na = g.n[A];
-      const double ha = g.h[A];
+      const double inv_ha = inv_h[A];
       const double *cf = coef[A].data(), *px = p_x.data();
       double *us = ustar[A].data();
       for_each_face<A>(g, [&](std::size_t f, const std::array<int, 3> &q, std::size_t cL, std::size_t cR) {
         if (q[A] > 0 && q[A] < na) {
-          us[f] -= cf[f] * (px[cR] - px[cL]) / ha;
+          us[f] -= cf[f] * (px[cR] - px[cL]) * inv_ha;
         } else if (cf[f] > 0) {
           const int sgn = q[A] == 0 ? -1 : +1;
           std::array<int, 3> cq = q;
           if (sgn > 0) cq[A] -= 1;
           const double pc = px[sgn > 0 ? cL : cR], delta = outlet_delta(A, sgn, cq);
-          us[f] -= cf[f] * (sgn > 0 ? delta - pc : pc - delta) / (0.5 * ha);
+          us[f] -= cf[f] * (sgn > 0 ? delta - pc : pc - delta) * (2.0 * inv_ha);
         }
       });
     });
@@ -519,7 +544,7 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
     u[ua].swap(ustar[ua]);
     for (double v : u[ua]) {
       umax = std::max(umax, std::abs(v));
-      cfl = std::max(cfl, std::abs(v) * dt / g.h[ua]);
+      cfl = std::max(cfl, std::abs(v) * dt * inv_h[ua]);
     }
   }
   for (std::size_t c = 0; c < nc; ++c) {
@@ -535,11 +560,11 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
     for (int iy = 0; iy < g.n[1]; ++iy)
       for (int ix = 0; ix < g.n[0]; ++ix, ++ci) {
         const std::array<std::size_t, 3> flo = low_faces(ix, iy, iz, ci);
-        double r = (eps[ci] - eps_old[ci]) / dt;
+        double r = (eps[ci] - eps_old[ci]) * inv_dt;
         for (int d = 0; d < 3; ++d) {
           const auto ud = std::size_t(d);
           const std::size_t fp = flo[ud] + fst[ud], fm = flo[ud];
-          r += (eps_f[ud][fp] * u[ud][fp] - eps_f[ud][fm] * u[ud][fm]) / g.h[ud];
+          r += (eps_f[ud][fp] * u[ud][fp] - eps_f[ud][fm] * u[ud][fm]) * inv_h[ud];
         }
         worst = std::max(worst, std::abs(r));
       }

@@ -60,9 +60,10 @@ namespace {
 struct AxisGrid {
   int n;
   double lo, dx;
+  double inv_dx = 1.0 / dx;  // a product per lookup, not a division (the build's hot path)
   // floor, then clamped to the grid: truncation gives the same cell once clamped at 0
   int cell(double y) const {
-    const double c = (y - lo) / dx;
+    const double c = (y - lo) * inv_dx;
     return c < 1.0 ? 0 : (c >= n - 1 ? n - 1 : static_cast<int>(c));
   }
 };
@@ -103,9 +104,10 @@ struct AxisWeights {
 // weights and diffuses afterwards).
 enum class AxisRule { pcm, sphere, gauss };
 
-// The cells along one axis a particle at x (radius r) reaches, and its weight in each.
+// The cells along one axis a particle at x (radius r, inv_r = 1 / r) reaches, and its
+// weight in each.
 template <AxisRule R>
-inline void axis_weights(const AxisGrid &ag, double x, double r, double width, AxisWeights &out) {
+inline void axis_weights(const AxisGrid &ag, double x, double r, double inv_r, double width, AxisWeights &out) {
   if constexpr (R == AxisRule::pcm) {
     out.one(ag.cell(x));
     return;
@@ -123,7 +125,7 @@ inline void axis_weights(const AxisGrid &ag, double x, double r, double width, A
     if constexpr (R == AxisRule::gauss)
       return normal_below((a - x) / width);
     else
-      return sphere_below((a - x) / r);
+      return sphere_below((a - x) * inv_r);
   };
   int m = 0;
   double sum = 0;
@@ -140,7 +142,8 @@ inline void axis_weights(const AxisGrid &ag, double x, double r, double width, A
     sum += v;
   }
   out.n = m;
-  for (int k = 0; k < m; ++k) out.w[k] /= sum;  // exactly 1 per axis (the truncated Gaussian tail)
+  const double inv_sum = 1.0 / sum;  // 1 per axis (the truncated Gaussian tail, round-off)
+  for (int k = 0; k < m; ++k) out.w[k] *= inv_sum;
 }
 
 // The weights of particles [b, e) into buf (entries [0, buf.used)), the end of each
@@ -155,10 +158,10 @@ void build_range(const Grid &g, double width, const ParticleStore &p, std::size_
   AxisWeights ax, ay, az;
   std::size_t used = 0;
   for (std::size_t a = b; a < e; ++a) {
-    const double r = pr[a];
-    axis_weights<R>(gx, px[a], r, width, ax);
-    axis_weights<R>(gy, py[a], r, width, ay);
-    axis_weights<R>(gz, pz[a], r, width, az);
+    const double r = pr[a], inv_r = 1.0 / r;
+    axis_weights<R>(gx, px[a], r, inv_r, width, ax);
+    axis_weights<R>(gy, py[a], r, inv_r, width, ay);
+    axis_weights<R>(gz, pz[a], r, inv_r, width, az);
     const std::size_t m = static_cast<std::size_t>(ax.n) * static_cast<std::size_t>(ay.n) * static_cast<std::size_t>(az.n);
     if (used + m > buf.cell.size()) [[unlikely]] {
       const std::size_t grow = std::max(2 * buf.cell.size(), used + m + 1024);
