@@ -164,7 +164,12 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
     half_rho_h[d] = conv ? 0.5 * rho / g.h[d] : 0.0;
   }
   const double inv_ha = inv_h[ua], mu_h2a = mu_h2[ua], half_rho_ha = half_rho_h[ua];
-  const std::vector<double> &ua_old = u[ua], &tau_a = tau_c[ua], &phi_a = phi[ua];
+  const double *__restrict ua_old = u[ua].data(), *__restrict tau_a = tau_c[ua].data(), *__restrict phi_a = phi[ua].data();
+  // the fields as plain pointers: the loads stay out of the face loop (through the members
+  // they were repeated after every store into the matrix)
+  const double *__restrict en = eps.data(), *__restrict eo = eps_old.data(), *__restrict kx = k.data();
+  const double *__restrict pc = p.data(), *__restrict sa = src[ua].data();
+  double *__restrict dga = diag[ua].data(), *__restrict bv = b.data();
   // index strides: of this component's faces (fs), of the cells (cs), of each
   // component's faces (fsd[d]) so that neighbours are offsets, not index arithmetic
   const auto fs = g.face_strides(a);
@@ -181,19 +186,19 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
       val[rp[0]] = 1.0;
       if (boundary(2 * a + side, q) == Boundary::outlet) {
         val[rp[slot_of(a, side == 0 ? +1 : -1)]] = -1.0;  // zero normal gradient
-        b[Eigen::Index(r)] = 0.0;
+        bv[r] = 0.0;
       } else {
-        b[Eigen::Index(r)] = boundary_velocity(a, q, 0.0);
+        bv[r] = boundary_velocity(a, q, 0.0);
       }
-      diag[ua][r] = 1.0;
+      dga[r] = 1.0;
       return;
     }
     const std::size_t cR = q[0] * cs[0] + q[1] * cs[1] + q[2] * cs[2], cL = cR - cs[ua];
-    const double e_old = 0.5 * (eps_old[cL] + eps_old[cR]);
-    const double e_new = 0.5 * (eps[cL] + eps[cR]);
+    const double e_old = 0.5 * (eo[cL] + eo[cR]);
+    const double e_new = 0.5 * (en[cL] + en[cR]);
     // the time and exchange part of the diagonal is also the pressure correction's
     // coefficient (SIMPLEC-like: the neighbour terms cancel against the full diagonal)
-    const double a_time = rho_dt * e_old + 0.5 * (k[cL] + k[cR]);
+    const double a_time = rho_dt * e_old + 0.5 * (kx[cL] + kx[cR]);
     double aP = a_time;
     double rhs = rho_dt * e_old * ua_old[r];
 
@@ -201,8 +206,8 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
     {
       const double Fp = half_rho_ha * (phi_a[r] + phi_a[r + fs[ua]]);
       const double Fm = -half_rho_ha * (phi_a[r - fs[ua]] + phi_a[r]);
-      const double ap = mu_h2a * eps[cR] + std::max(-Fp, 0.0);
-      const double am = mu_h2a * eps[cL] + std::max(-Fm, 0.0);
+      const double ap = mu_h2a * en[cR] + std::max(-Fp, 0.0);
+      const double am = mu_h2a * en[cL] + std::max(-Fm, 0.0);
       aP += ap + am;
       val[rp[slot_of(a, +1)]] = -ap;
       val[rp[slot_of(a, -1)]] = -am;
@@ -214,7 +219,7 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
       const auto ud = std::size_t(d);
       const double inv_hd = inv_h[ud], mu_h2d = mu_h2[ud], half_rho_hd = half_rho_h[ud];
       const auto &fd = fsd[ud];
-      const std::vector<double> &phi_d = phi[ud], &u_d = u[ud];
+      const double *__restrict phi_d = phi[ud].data(), *__restrict u_d = u[ud].data();
       // the d-faces on the low side of cells L and R
       const std::size_t fR = q[0] * fd[0] + q[1] * fd[1] + q[2] * fd[2], fL = fR - fd[ua];
       double edge_stress[2] = {0, 0};
@@ -225,7 +230,7 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
         const int jn = q[ud] + sgn;
         if (jn >= 0 && jn < g.n[ud]) {
           const std::size_t cLn = sgn > 0 ? cL + cs[ud] : cL - cs[ud], cRn = sgn > 0 ? cR + cs[ud] : cR - cs[ud];
-          const double e_edge = 0.25 * (eps[cL] + eps[cR] + eps[cLn] + eps[cRn]);
+          const double e_edge = 0.25 * (en[cL] + en[cR] + en[cLn] + en[cRn]);
           // eps mu du_d/dx_a on this edge (explicit)
           edge_stress[side] = mu * e_edge * (u_d[fR + off] - u_d[fL + off]) * inv_ha;
           const double F = sgn * half_rho_hd * (phiL + phiR);
@@ -235,7 +240,7 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
           continue;
         }
         // a domain face: each half of the control-volume face takes its own cell's boundary
-        edge_stress[side] = mu * 0.5 * (eps[cL] + eps[cR]) * (u_d[fR + off] - u_d[fL + off]) * inv_ha;
+        edge_stress[side] = mu * 0.5 * (en[cL] + en[cR]) * (u_d[fR + off] - u_d[fL + off]) * inv_ha;
         const int fid = 2 * d + side;
         std::array<int, 3> L = q;
         L[ua] -= 1;
@@ -247,18 +252,18 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
           if (bk != Boundary::no_slip && bk != Boundary::inlet) continue;  // zero stress / gradient
           // tangential velocity 0 on the face: ghost at h/2; inflow carries u = 0
           const double F = sgn * half_rho_hd * phis[hlf];
-          aP += mu_h2d * eps[cells[hlf]] + std::max(-F, 0.0);
+          aP += mu_h2d * en[cells[hlf]] + std::max(-F, 0.0);
         }
       }
       stress += (edge_stress[1] - edge_stress[0]) * inv_hd;
     }
-    rhs -= (model_a ? e_new : 1.0) * (p[cR] - p[cL]) * inv_ha;
+    rhs -= (model_a ? e_new : 1.0) * (pc[cR] - pc[cL]) * inv_ha;
     rhs += e_new * rho * s.gravity[ua];
-    rhs += 0.5 * (src[ua][cL] + src[ua][cR]);
+    rhs += 0.5 * (sa[cL] + sa[cR]);
     rhs += stress;
     val[rp[0]] = aP;
-    diag[ua][r] = a_time;
-    b[Eigen::Index(r)] = rhs;
+    dga[r] = a_time;
+    bv[r] = rhs;
   });
 }
 
