@@ -379,33 +379,45 @@ inline void scale_slots(double *__restrict h, std::size_t k, double m) {
 }  // namespace
 
 void Simulation::pair_pass(bool walls, bool diagnose) {
+  // The common history layouts (3 tangential slots dry, + the bridge volume wet) get a
+  // compile-time stride: the candidate loop then has no stride dispatch per pair.
   if (wet_) {
+    const bool common = hist_stride_ == 4;
     if (walls)
-      need_roll_ ? pair_pass_t<true, true, true>(diagnose) : pair_pass_t<true, false, true>(diagnose);
+      need_roll_ ? pair_pass_t<true, true, true, 0>(diagnose)
+      : common   ? pair_pass_t<true, false, true, 4>(diagnose)
+                 : pair_pass_t<true, false, true, 0>(diagnose);
     else
-      need_roll_ ? pair_pass_t<false, true, true>(diagnose) : pair_pass_t<false, false, true>(diagnose);
+      need_roll_ ? pair_pass_t<false, true, true, 0>(diagnose)
+      : common   ? pair_pass_t<false, false, true, 4>(diagnose)
+                 : pair_pass_t<false, false, true, 0>(diagnose);
     if (!diagnose) apply_bridge_events(walls);
     return;
   }
+  const bool common = hist_stride_ == 3;
   if (walls)
-    need_roll_ ? pair_pass_t<true, true, false>(diagnose) : pair_pass_t<true, false, false>(diagnose);
+    need_roll_ ? pair_pass_t<true, true, false, 0>(diagnose)
+    : common   ? pair_pass_t<true, false, false, 3>(diagnose)
+               : pair_pass_t<true, false, false, 0>(diagnose);
   else
-    need_roll_ ? pair_pass_t<false, true, false>(diagnose) : pair_pass_t<false, false, false>(diagnose);
+    need_roll_ ? pair_pass_t<false, true, false, 0>(diagnose)
+    : common   ? pair_pass_t<false, false, false, 3>(diagnose)
+               : pair_pass_t<false, false, false, 0>(diagnose);
 }
 
 // The pair loop, compiled once per (walls, rolling, wet) combination so that none of
 // these choices is a per-pair branch; the dry pass has no liquid code at all.
-template <bool walls, bool roll, bool wet>
+template <bool walls, bool roll, bool wet, std::size_t kStride>
 void Simulation::pair_pass_t(bool diagnose) {
   PairRows &rows = walls ? nl_.wall_pairs() : nl_.particle_pairs();
   const std::size_t n = p_.size();
-  const std::size_t stride = hist_stride_;
-  const double range = nl_.settings().range;
+  const std::size_t hist_stride = hist_stride_;
+  const double range_pass = nl_.settings().range;
   const bool want_energy = want_pairs_in_view_;
   const bool want_view = want_pairs_in_view_;
   const bool want_split = want_pairs_in_view_ && want_split_;
-  const std::size_t boff = bridge_slot_;
-  const double crange = contact_range_;  // wet: pairs without a bridge are in range below it
+  const std::size_t boff_pass = bridge_slot_;
+  const double crange_pass = contact_range_;  // wet: pairs without a bridge are in range below it
   const int co_stage = cohesion_stage_;
   const bool films = need_films_;
   const bool shadow_capture = shadow_capture_;
@@ -417,6 +429,11 @@ void Simulation::pair_pass_t(bool diagnose) {
   // which thread ran them or in which order, so it is deterministic for a given --threads.
   auto process = [&](int t) {
     ThreadScratch &S = *scratch_[static_cast<std::size_t>(t)];
+    // locals, not the enclosing frame's captures: the candidate loop keeps them in
+    // registers instead of reloading them through the closure every pair
+    const std::size_t stride = kStride ? kStride : hist_stride;
+    const double range = range_pass, crange = crange_pass;
+    const std::size_t boff = boff_pass;
     S.error = nullptr;
     if constexpr (wet) {
       S.forms.clear();
@@ -517,8 +534,6 @@ void Simulation::pair_pass_t(bool diagnose) {
           }
         }
         if (want_energy) std::fill_n(bel, k, 0.0);
-        // a cohesion model that writes no rupture distance for a bridge is caught below
-        if constexpr (wet) std::fill_n(brd, k, kNaN);
         for (std::size_t s = 0; s < stages_.size(); ++s) {
           const PairStage &st = stages_[s];
           b.hist = bhist + st.hist_offset;
@@ -564,6 +579,7 @@ void Simulation::pair_pass_t(bool diagnose) {
           // the pass, so the films every thread reads stay fixed during it).
           // Flags without short-circuits: having a bridge is a coin flip in a wet bed, a
           // rupture or a touching pair without a bridge is rare, so only those branch.
+          // (one loop with the history's way back into the list)
           bool missing = false;
           for (std::size_t q = 0; q < k; ++q) {
             const double v = bbv[q];
@@ -573,16 +589,16 @@ void Simulation::pair_pass_t(bool diagnose) {
             if (bridged & !(bgap[q] <= brd[q])) S.rupts.push_back({bslot[q], bi[q], bj[q], v});
             if (!bridged & (bgap[q] <= 0) && film[bi[q]] + (walls ? 0.0 : film[bj[q]]) > 0)
               S.forms.push_back({bslot[q], bi[q], bj[q], 0.0});
+            copy_slots(bhist + q * stride, lhist + static_cast<std::size_t>(bslot[q]) * stride, stride);
           }
           if (missing)
             throw PluginError("cohesion model " + stages_[static_cast<std::size_t>(co_stage)].instance->label() +
                               " wrote no rupture_distance for a pair with a bridge (step " +
                               std::to_string(eval_step_) + ")");
-        }
-        // history back into the list
-        if (stride)
+        } else if (stride) {  // history back into the list
           for (std::size_t q = 0; q < k; ++q)
             copy_slots(bhist + q * stride, lhist + static_cast<std::size_t>(bslot[q]) * stride, stride);
+        }
         // forces and torques into the particles: F_i = -fn n + ft, T_i = R_i n x ft + tq
         for (std::size_t q = 0; q < k; ++q) {
           const std::uint32_t a = bi[q];
@@ -733,6 +749,7 @@ void Simulation::pair_pass_t(bool diagnose) {
           copy_slots(lhist + static_cast<std::size_t>(q) * stride, bhist + e * stride, stride);
           if constexpr (wet) {
             bbv[e] = bhist[e * stride + boff];
+            brd[e] = kNaN;  // a cohesion model that writes none for a bridge is caught in flush
             if (films) {
               bli[e] = film[a];
               blj[e] = walls ? 0.0 : film[c];
@@ -743,11 +760,16 @@ void Simulation::pair_pass_t(bool diagnose) {
       };
 
       std::size_t k = 0;
+      std::size_t kept = 0;  // in-range pairs of the batches already gathered
       std::uint32_t *__restrict row_active = walls ? nullptr : row_active_.data();
       for (std::size_t a = rb; a < re; ++a) {
         const double xa = x[a], ya = y[a], za = z[a], ra = rad[a];
         const std::uint32_t qe = rowp[a + 1];
-        std::uint32_t in_range = 0;  // for the load balance of the next rebuild
+        // the row's in-range count (for the load balance of the next rebuild) from the
+        // batch position, not a second counter per candidate: with two, GCC turned the
+        // increments of the wet loop into a branch on "in range", a coin flip that cost
+        // the wet pass about 30 ns per particle-step
+        const std::size_t row_start = kept + k;
         for (std::uint32_t q = rowp[a]; q < qe; ++q) {
           const std::uint32_t c = col[q];
           bool in;
@@ -779,13 +801,13 @@ void Simulation::pair_pass_t(bool diagnose) {
           else if (stride)
             scale_slots(lhist + static_cast<std::size_t>(q) * stride, stride, in ? 1.0 : 0.0);
           k += in ? 1 : 0;
-          in_range += in ? 1 : 0;
           if (k == kBatch) {
             gather(k);
+            kept += k;
             k = 0;
           }
         }
-        if constexpr (!walls) row_active[a] = in_range;
+        if constexpr (!walls) row_active[a] = static_cast<std::uint32_t>(kept + k - row_start);
       }
       gather(k);
       S.touched_lo = std::min(S.touched_lo, lo);

@@ -96,7 +96,8 @@ class Simulation {
   struct ThreadScratch;
   void compute_forces();
   void pair_pass(bool walls, bool diagnose);
-  template <bool walls, bool roll, bool wet>
+  // kStride: the pair-history stride as a constant (0: hist_stride_ at run time)
+  template <bool walls, bool roll, bool wet, std::size_t kStride>
   void pair_pass_t(bool diagnose);
   // liquid bridges
   void apply_bridge_events(bool walls);
