@@ -104,22 +104,29 @@ struct Lubrication {
   struct Coefficients {
     double normal, tangential;  // N s/m: F_n = normal v_n, F_t = -tangential v_t
   };
-  // The coefficients for the pair's m_eff: over a step dt > 0, c_eff = c (1 - e^-x)/x with
-  // x = c dt/m_cap, written as (m_cap/dt)(1 - e^-x) (no division by x; exact at the
-  // small-x end), m_cap = m/z normal, (2/7) m/z tangential; at dt = 0 (eval) the closed
-  // form c. Branch-free and without libm calls (pair_math.hpp), so the bridge loop
-  // vectorises.
-  WB_BRIDGE_INLINE Coefficients at(double R, double gap, double m, double dt, double inv_dt) const {
+  static constexpr double kTangentialMass = 2.0 / 7.0;
+  // The closed forms c_n, c_t (the coefficients at dt = 0, eval).
+  WB_BRIDGE_INLINE Coefficients closed_form(double R, double gap) const {
     const double inv_S = 1.0 / std::max(gap, min_gap);
     const double bracket = 8.0 / 15.0 * log_positive(R * inv_S) + 0.9588;
-    const double cn = six_pi_mu * R * R * inv_S, ct = six_pi_mu * R * std::max(bracket, 0.0);
-    constexpr double kTangentialMass = 2.0 / 7.0;
+    return {six_pi_mu * R * R * inv_S, six_pi_mu * R * std::max(bracket, 0.0)};
+  }
+  // The coefficients for the pair's m_eff over a step dt > 0: c_eff = c (1 - e^-x)/x with
+  // x = c dt/m_cap, written as (m_cap/dt)(1 - e^-x) (no division by x; exact at the
+  // small-x end), m_cap = m/z normal, (2/7) m/z tangential. In two parts, so that a batch
+  // can take the cheaper 1 - e^-x when all its x are small (BridgeModel::forces): the
+  // arguments x_n, x_t ...
+  struct StepArguments {
+    double m_cap, x_n, x_t;
+  };
+  WB_BRIDGE_INLINE StepArguments step_arguments(const Coefficients &c, double m, double dt) const {
     const double m_cap = m * inv_coordination, x_per_c = dt / m_cap;
-    const double cn_step = m_cap * inv_dt * one_minus_exp_neg(cn * x_per_c);
-    const double ct_step =
-        kTangentialMass * m_cap * inv_dt * one_minus_exp_neg(ct * x_per_c * (1.0 / kTangentialMass));
-    const bool step = dt > 0.0;
-    return {step ? cn_step : cn, step ? ct_step : ct};
+    return {m_cap, c.normal * x_per_c, c.tangential * x_per_c * (1.0 / kTangentialMass)};
+  }
+  // ... and the coefficients from 1 - e^-x_n and 1 - e^-x_t. Branch-free and without libm
+  // calls (pair_math.hpp), so the bridge loop vectorises.
+  WB_BRIDGE_INLINE static Coefficients step(double m_cap, double inv_dt, double decay_n, double decay_t) {
+    return {m_cap * inv_dt * decay_n, kTangentialMass * m_cap * inv_dt * decay_t};
   }
 };
 
@@ -200,7 +207,7 @@ class BridgeModel {
   static constexpr std::size_t kChunk = 256;
   struct Columns {
     double S[kChunk], V[kChunk], ri[kChunk], rj[kChunk], r_eff[kChunk], m[kChunk];
-    double fcap[kChunk], cn[kChunk], ct[kChunk];
+    double fcap[kChunk], cn[kChunk], ct[kChunk], xn[kChunk], xt[kChunk];
     std::uint32_t at[kChunk];
   };
 
@@ -272,15 +279,42 @@ class BridgeModel {
     // the lubrication radius from R = 2 r_eff (2 R_i for a wall): r_eff, or Tang's
     // particle radius 2 r_eff (a wall keeps R_i)
     const double lub_radius = bp_.lub.particle_radius && !Wall ? 1.0 : 0.5;
+    // whether every lubrication update of the chunk has x <= 40/256 (an AND of flags, so
+    // the loop stays vectorised; a NaN x clears it)
+    unsigned small = 1;
     for (std::size_t q = 0; q < live; ++q) {
       // (the shape here, not in the compaction: a law's unused radii cost nothing)
       const BridgeShape s = shape<Wall>(c.ri[q], Wall ? 0.0 : c.rj[q], c.r_eff[q]);
       c.fcap[q] = law_.force(s, std::max(c.S[q], min_gap), c.V[q]);
       if constexpr (Lub) {
-        const Lubrication::Coefficients k = bp_.lub.at(lub_radius * s.R, c.S[q], c.m[q], dt, inv_dt);
+        const Lubrication::Coefficients k = bp_.lub.closed_form(lub_radius * s.R, c.S[q]);
+        const Lubrication::StepArguments a = bp_.lub.step_arguments(k, c.m[q], dt);
         c.cn[q] = k.normal;
         c.ct[q] = k.tangential;
+        c.m[q] = a.m_cap;
+        c.xn[q] = a.x_n;
+        c.xt[q] = a.x_t;
+        small &= static_cast<unsigned>(a.x_n <= kExpm1SeriesRange) & static_cast<unsigned>(a.x_t <= kExpm1SeriesRange);
       }
+    }
+    // The step's coefficients (dt = 0, eval: the closed forms stay). A settled or slow
+    // bed resolves the lubrication time (x << 1): the series alone, no doublings.
+    if constexpr (Lub) {
+      if (!(dt > 0.0)) return;
+      if (small)
+        for (std::size_t q = 0; q < live; ++q) {
+          const Lubrication::Coefficients k = Lubrication::step(
+              c.m[q], inv_dt, one_minus_exp_neg_small(c.xn[q]), one_minus_exp_neg_small(c.xt[q]));
+          c.cn[q] = k.normal;
+          c.ct[q] = k.tangential;
+        }
+      else
+        for (std::size_t q = 0; q < live; ++q) {
+          const Lubrication::Coefficients k =
+              Lubrication::step(c.m[q], inv_dt, one_minus_exp_neg(c.xn[q]), one_minus_exp_neg(c.xt[q]));
+          c.cn[q] = k.normal;
+          c.ct[q] = k.tangential;
+        }
     }
   }
 

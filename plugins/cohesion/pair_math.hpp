@@ -17,20 +17,25 @@
 
 namespace wb::cohesion {
 
-// 1 - exp(-x) for x >= 0, without the cancellation of 1 - exp(-x) at small x.
-// y = x / 2^8, expm1(-y) by its Taylor series to y^11 (|y| <= 40/256: truncation below
-// 3e-18 relative), then eight doublings expm1(2t) = expm1(t) (expm1(t) + 2), which are
-// well conditioned for t < 0 (relative error multiplied by 2(1 + e)/(2 + e) <= 1 each).
-// x is capped at 40 (1 - e^-40 = 1 in double); a NaN stays NaN.
-WB_BRIDGE_INLINE double one_minus_exp_neg(double x) {
-  const double y = -std::min(x, 40.0) * (1.0 / 256.0);
+// expm1(y) for -40/256 <= y <= 0 by its Taylor series to y^11 (truncation below 3e-18
+// relative), in Estrin's scheme (a short dependency chain).
+inline constexpr double kExpm1SeriesRange = 40.0 / 256.0;
+WB_BRIDGE_INLINE double expm1_series(double y) {
   constexpr double c2 = 1.0 / 2, c3 = 1.0 / 6, c4 = 1.0 / 24, c5 = 1.0 / 120, c6 = 1.0 / 720,
                    c7 = 1.0 / 5040, c8 = 1.0 / 40320, c9 = 1.0 / 362880, c10 = 1.0 / 3628800,
                    c11 = 1.0 / 39916800;
   const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
-  // Estrin's scheme: a short dependency chain
-  double e = y * ((1.0 + c2 * y) + y2 * (c3 + c4 * y) + y4 * ((c5 + c6 * y) + y2 * (c7 + c8 * y)) +
-                  y8 * ((c9 + c10 * y) + y2 * c11));
+  return y * ((1.0 + c2 * y) + y2 * (c3 + c4 * y) + y4 * ((c5 + c6 * y) + y2 * (c7 + c8 * y)) +
+              y8 * ((c9 + c10 * y) + y2 * c11));
+}
+
+// 1 - exp(-x) for x >= 0, without the cancellation of 1 - exp(-x) at small x.
+// y = x / 2^8, expm1(-y) by expm1_series (|y| <= 40/256), then eight doublings
+// expm1(2t) = expm1(t) (expm1(t) + 2), which are well conditioned for t < 0 (relative
+// error multiplied by 2(1 + e)/(2 + e) <= 1 each).
+// x is capped at 40 (1 - e^-40 = 1 in double); a NaN stays NaN.
+WB_BRIDGE_INLINE double one_minus_exp_neg(double x) {
+  double e = expm1_series(-std::min(x, 40.0) * (1.0 / 256.0));
   e = e * (e + 2.0);
   e = e * (e + 2.0);
   e = e * (e + 2.0);
@@ -41,6 +46,11 @@ WB_BRIDGE_INLINE double one_minus_exp_neg(double x) {
   e = e * (e + 2.0);
   return -e;
 }
+
+// 1 - exp(-x) for 0 <= x <= kExpm1SeriesRange only: the series at x itself, no doublings
+// (the usual lubrication update, x = c dt / m_cap well below 1, without the eight
+// doublings). Same truncation bound; the two differ in the last bits.
+WB_BRIDGE_INLINE double one_minus_exp_neg_small(double x) { return -expm1_series(-x); }
 
 // ln(y) for finite y > 0 (the lubrication bracket's ln(R/S) >= ln(1e-300)). y = 2^e m with
 // m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(f) = 2 (f + f^3/3 + ... + f^23/23),

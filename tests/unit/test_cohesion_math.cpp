@@ -15,7 +15,9 @@ namespace {
 
 using wb::cohesion::cbrt_positive;
 using wb::cohesion::log_positive;
+using wb::cohesion::kExpm1SeriesRange;
 using wb::cohesion::one_minus_exp_neg;
+using wb::cohesion::one_minus_exp_neg_small;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
@@ -52,6 +54,27 @@ TEST(CohesionMath, OneMinusExpNegAgainstExpm1) {
     const double v = one_minus_exp_neg(k * 4e-4);
     ASSERT_LE(v, 1.0) << k;
     ASSERT_GE(v, prev - 2 * kEps) << k;
+    prev = v;
+  }
+}
+
+// The series alone (the lubrication step of a chunk whose x are all <= 40/256): the same
+// accuracy as the doubling path over its range, and the two agree to a few ulp.
+TEST(CohesionMath, OneMinusExpNegSmallAgainstExpm1) {
+  EXPECT_EQ(kExpm1SeriesRange, 40.0 / 256.0);
+  for (double x : samples(-15, std::log10(kExpm1SeriesRange), 200000, 4)) {
+    ASSERT_TRUE(within_ulps(one_minus_exp_neg_small(x), -std::expm1(-x), 4)) << x;
+    ASSERT_TRUE(within_ulps(one_minus_exp_neg_small(x), one_minus_exp_neg(x), 8)) << x;
+  }
+  for (double x : {1e-300, 1e-20, 1e-8, 1e-3, 0.1, kExpm1SeriesRange})
+    EXPECT_TRUE(within_ulps(one_minus_exp_neg_small(x), -std::expm1(-x), 4)) << x;
+  EXPECT_EQ(one_minus_exp_neg_small(0.0), 0.0);
+  EXPECT_TRUE(std::isnan(one_minus_exp_neg_small(std::nan(""))));
+  double prev = 0;  // monotone, below 1
+  for (int k = 1; k <= 100000; ++k) {
+    const double v = one_minus_exp_neg_small(k * (kExpm1SeriesRange / 100000));
+    ASSERT_LT(v, 1.0) << k;
+    ASSERT_GE(v, prev) << k;
     prev = v;
   }
 }
