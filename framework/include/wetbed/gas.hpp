@@ -82,8 +82,11 @@ struct GasSettings {
   double momentum_tolerance = 1e-8;  // relative residual of each momentum solve
   int momentum_max_iterations = 500;
   // "cg": its preconditioner (a Cholesky factorization of the pressure matrix) is
-  // recomputed when the previous solve needed more iterations than this.
-  int pressure_refactor_iterations = 6;
+  // recomputed when the previous solve needed more iterations than this. 3, not 6: on the
+  // Tang single spout (15 x 2 x 60 cells) a factorization costs about 12 preconditioner
+  // solves, and a factor refreshed after 3 iterations saves more solves than it costs
+  // (pressure solve 248 -> 186 us per gas step; docs/results/speed_single_spout.md).
+  int pressure_refactor_iterations = 3;
   std::string scene_path = "fluid";
 };
 
