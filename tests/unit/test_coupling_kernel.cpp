@@ -3,7 +3,8 @@
 // balance), the divided weights match a numerical integration of the sphere over the
 // cells where one plane cuts it, and the diffusion smoothing has the variance it is asked for.
 // The build's weights are those of the formulas, written plainly here, bit for bit and in
-// the same order on any thread count; the fused passes equal one pass per field bitwise.
+// the same order on any thread count; the fused passes equal one pass per field bitwise;
+// many particles scatter in the documented fixed chunks, the same on any thread count.
 #include <wetbed/coupling.hpp>
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -332,3 +334,76 @@ TEST(CouplingKernel, FusedPassesEqualOnePassPerFieldBitwise) {
 }
 
 }  // namespace
+
+namespace {
+// Many particles (the scatter's chunked path): the sums the header documents, written
+// plainly: per chunk of particles in particle and entry order, the chunks added in order.
+std::vector<double> chunked_reference(const Kernel &k, std::size_t cells, const std::vector<double> &q, double start) {
+  const std::size_t n = q.size(), K = Kernel::kScatterChunks;
+  std::vector<std::vector<double>> s(K, std::vector<double>(cells, 0.0));
+  for (std::size_t c = 0; c < K; ++c)
+    for (std::size_t a = n * c / K; a < n * (c + 1) / K; ++a) {
+      const auto kc = k.cells_of(a);
+      const auto kw = k.weights_of(a);
+      for (std::size_t e = 0; e < kc.size(); ++e) s[c][kc[e]] += kw[e] * q[a];
+    }
+  std::vector<double> out(cells, start);
+  for (std::size_t cell = 0; cell < cells; ++cell) {
+    double t = s[0][cell];
+    for (std::size_t c = 1; c < K; ++c) t += s[c][cell];
+    out[cell] += t;
+  }
+  return out;
+}
+}  // namespace
+
+TEST(CouplingKernel, ManyParticlesScatterInFixedChunksOnAnyThreadCount) {
+  const Grid g = grid(6, 2, 9, 5e-3);  // 108 cells: well below entries / kScatterChunks
+  const ParticleStore p = random_particles(g, 9000, 0.5e-3, 4e-3, 29);  // above the serial limit
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  constexpr std::size_t m = 4;
+  std::vector<std::vector<double>> q(m, std::vector<double>(p.size()));
+  for (auto &v : q)
+    for (double &x : v) x = u(rng);
+  const int threads = std::max(2, omp_get_max_threads());
+  for (const Case &c : kCases) {
+    const bool diffused = c.scheme == Scheme::smoothed && c.smooth == Smooth::diffusion;  // after the sum
+    std::vector<std::vector<double>> first;
+    for (const int t : {1, threads}) {
+      omp_set_num_threads(t);
+      Kernel k(g, c.scheme, c.smooth, c.width);
+      k.build(p);
+      ASSERT_GE(k.entries(), Kernel::kScatterChunks * g.cells()) << c.name;
+      std::vector<std::vector<double>> one(m, std::vector<double>(g.cells(), 0.5)), fused = one;
+      std::vector<std::span<const double>> qin;
+      std::vector<std::span<double>> dout;
+      for (std::size_t j = 0; j < m; ++j) {
+        k.distribute(q[j], one[j]);
+        qin.emplace_back(q[j]);
+        dout.emplace_back(fused[j]);
+      }
+      k.distribute_fields(qin, dout);
+      for (std::size_t j = 0; j < m; ++j) {
+        if (!diffused) {
+          EXPECT_EQ(one[j], chunked_reference(k, g.cells(), q[j], 0.5)) << c.name << " field " << j << ", " << t << " threads";
+        }
+        EXPECT_EQ(fused[j], one[j]) << c.name << " field " << j << ", " << t << " threads";
+        // conservation: what the cells received is what the particles gave, to round-off
+        double given = 0, got = 0, scale = 0;
+        for (double x : q[j]) {
+          given += x;
+          scale += std::abs(x);
+        }
+        for (double x : one[j]) got += x - 0.5;
+        EXPECT_NEAR(got, given, 1e-12 * scale) << c.name << " field " << j;
+      }
+      if (first.empty()) {
+        first = one;
+      } else {
+        EXPECT_EQ(one, first) << c.name << ": 1 and " << t << " threads";
+      }
+    }
+  }
+  omp_set_num_threads(threads);
+}

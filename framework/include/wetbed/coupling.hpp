@@ -76,6 +76,12 @@ class Kernel {
   // Weights for the current positions.
   void build(const ParticleStore &p);
   // Cell field (size cells) from particle values: out_c += sum_p w_pc q_p (then diffused).
+  // Many particles (8192 or more) on a grid of at most entries() / kScatterChunks cells:
+  // the sum runs in kScatterChunks fixed particle chunks [n c / K, n (c + 1) / K), each
+  // into its own buffer in particle order (the chunks in parallel), and out_c +=
+  // ((s_0 + s_1) + s_2) + s_3; else in particle order. Either way the result does not
+  // depend on the thread count.
+  static constexpr std::size_t kScatterChunks = 4;
   void distribute(std::span<const double> q, std::span<double> out) const;
   // Up to 8 fields in one pass over the weights (out[k] from q[k]), bitwise the same as
   // one distribute per field (each cell receives its terms in the same order).
@@ -111,6 +117,7 @@ class Kernel {
   std::vector<BuildBuffer> part_;       // build: one per thread
   std::vector<std::size_t> part_offset_;  // build: each thread's first entry in cell_
   mutable std::vector<double> tmp_;
+  mutable std::vector<double> chunk_sums_;  // distribute: chunks x fields x cells
 };
 
 // What the guards altered, cumulative over the run (never silent: summary.json).

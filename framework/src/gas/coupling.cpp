@@ -52,11 +52,10 @@ std::span<const double> Exchange::void_fraction(const ParticleStore &p) {
   const std::size_t n = p.size(), nc = g_.cells();
   kernel_.build(p);
   vol_.resize(n);
-  double total = 0;
-  for (std::size_t a = 0; a < n; ++a) {
-    vol_[a] = sphere_volume(p.radius[a]);
-    total += vol_[a];
-  }
+  const double *rad = p.radius.data();
+  double *vol = vol_.data();
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+  for (std::size_t a = 0; a < n; ++a) vol[a] = sphere_volume(rad[a]);
   std::fill(solid_.begin(), solid_.end(), 0.0);
   kernel_.distribute(vol_, solid_);
   const double vc = g_.cell_volume(), floor_eps = f_.min_eps;
@@ -71,7 +70,11 @@ std::span<const double> Exchange::void_fraction(const ParticleStore &p) {
     eps_c_[c] = std::min(e, 1.0);
   }
   guards_.eps_volume_removed += removed;
-  if (total > 0) guards_.eps_volume_max_fraction = std::max(guards_.eps_volume_max_fraction, removed / total);
+  if (removed > 0) {  // the solid volume only when the guard acted (a serial sum: its order is kept)
+    double total = 0;
+    for (std::size_t a = 0; a < n; ++a) total += vol[a];
+    if (total > 0) guards_.eps_volume_max_fraction = std::max(guards_.eps_volume_max_fraction, removed / total);
+  }
   eps_p_.resize(n);
   kernel_.interpolate(eps_c_, eps_p_);
   return eps_c_;

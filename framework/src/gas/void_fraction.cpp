@@ -105,9 +105,10 @@ struct AxisWeights {
 enum class AxisRule { pcm, sphere, gauss };
 
 // The cells along one axis a particle at x (radius r, inv_r = 1 / r) reaches, and its
-// weight in each.
+// weight in each. Inlined into the build loop (a call per axis and particle was a fifth of
+// the build: BM_kernel/build 354 -> 293 us on one thread).
 template <AxisRule R>
-inline void axis_weights(const AxisGrid &ag, double x, double r, double inv_r, double width, AxisWeights &out) {
+[[gnu::always_inline]] inline void axis_weights(const AxisGrid &ag, double x, double r, double inv_r, double width, AxisWeights &out) {
   if constexpr (R == AxisRule::pcm) {
     out.one(ag.cell(x));
     return;
@@ -258,6 +259,44 @@ void scatter(std::size_t n, const std::uint32_t *st, const std::uint32_t *cl, co
   }
 }
 
+// The scatter of M fields in kScatterChunks fixed chunks of particles, each into its own
+// zeroed slice of `sums` (chunk c, field k at (c M + k) nc), the chunks in parallel, then
+// added into f in chunk order, cells in parallel: the same sums on any thread count.
+constexpr std::size_t kScatterChunks = Kernel::kScatterChunks;
+template <std::size_t M>
+void scatter_chunked(std::size_t n, std::size_t nc, const std::uint32_t *st, const std::uint32_t *cl,
+                     const double *wt, const std::array<const double *, kMaxFields> &v,
+                     const std::array<double *, kMaxFields> &f, std::vector<double> &sums) {
+  sums.resize(kScatterChunks * M * nc);
+  double *S = sums.data();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < static_cast<int>(kScatterChunks); ++c) {
+    const auto uc = static_cast<std::size_t>(c);
+    double *s = S + uc * M * nc;
+    std::fill_n(s, M * nc, 0.0);
+    const std::size_t b = n * uc / kScatterChunks, e = n * (uc + 1) / kScatterChunks;
+    for (std::size_t a = b; a < e; ++a) {
+      std::array<double, M> qa;
+      for (std::size_t k = 0; k < M; ++k) qa[k] = v[k][a];
+      for (std::uint32_t i = st[a]; i < st[a + 1]; ++i) {
+        const double w = wt[i];
+        const std::size_t cell = cl[i];
+        for (std::size_t k = 0; k < M; ++k) s[k * nc + cell] += w * qa[k];
+      }
+    }
+  }
+  const auto ncs = static_cast<std::ptrdiff_t>(nc);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ci = 0; ci < ncs; ++ci) {
+    const auto cell = static_cast<std::size_t>(ci);
+    for (std::size_t k = 0; k < M; ++k) {
+      double t = S[k * nc + cell];
+      for (std::size_t c = 1; c < kScatterChunks; ++c) t += S[(c * M + k) * nc + cell];
+      f[k][cell] += t;
+    }
+  }
+}
+
 // The gather of M fields, particles [0, n) split over the threads when `parallel`.
 template <std::size_t M>
 void gather(std::ptrdiff_t n, const std::uint32_t *st, const std::uint32_t *cl, const double *wt,
@@ -294,8 +333,10 @@ void Kernel::distribute(std::span<const double> q, std::span<double> out) const 
   distribute_fields({&q, 1}, {&out, 1});
 }
 
-// A scatter, serial: each cell receives its terms in particle order, entry order, as one
-// field at a time would give them.
+// A scatter: each cell receives its terms in particle order, entry order, as one field at
+// a time would give them; with many particles (and no more chunk sums than weights) in
+// fixed particle chunks summed in order, the chunks on several threads (scatter_chunked:
+// a serial scatter of the Tang bed's 12,000 particles took 70 us per field and gas step).
 void Kernel::distribute_fields(std::span<const std::span<const double>> q, std::span<const std::span<double>> out) const {
   const std::size_t m = q.size();
   if (m == 0) return;
@@ -306,8 +347,14 @@ void Kernel::distribute_fields(std::span<const std::span<const double>> q, std::
     v[k] = q[k].data();
     f[k] = out[k].data();
   }
+  const std::size_t n = start_.size() - 1, nc = g_.cells();
+  const bool chunked = n >= kParallelMinParticles && kScatterChunks * nc <= cell_.size();
   with_count(m, [&](auto count) {
-    scatter<decltype(count)::value>(start_.size() - 1, start_.data(), cell_.data(), w_.data(), v, f);
+    constexpr std::size_t M = decltype(count)::value;
+    if (chunked)
+      scatter_chunked<M>(n, nc, start_.data(), cell_.data(), w_.data(), v, f, chunk_sums_);
+    else
+      scatter<M>(n, start_.data(), cell_.data(), w_.data(), v, f);
   });
   if (steps_ > 0)
     for (std::size_t k = 0; k < m; ++k) diffuse(out[k]);
@@ -319,7 +366,8 @@ void Kernel::interpolate(std::span<const double> field, std::span<double> q) con
 
 // A gather: each particle's values are its own sums, in the same order as one field at a
 // time and on any number of threads. One pass over the weights serves every field; the
-// threads join only when the pass has the work for it (several fields of many particles).
+// threads join when there are many particles (even one field: the void fraction's gather
+// of 12,000 particles took 75 us per gas step on one thread, about 40 on two).
 void Kernel::interpolate_fields(std::span<const std::span<const double>> fields,
                                 std::span<const std::span<double>> out) const {
   const std::size_t m = fields.size();
@@ -338,7 +386,7 @@ void Kernel::interpolate_fields(std::span<const std::span<const double>> fields,
     }
   }
   const auto n = static_cast<std::ptrdiff_t>(start_.size() - 1);
-  const bool parallel = m >= 3 && n >= static_cast<std::ptrdiff_t>(kParallelMinParticles);
+  const bool parallel = n >= static_cast<std::ptrdiff_t>(kParallelMinParticles);
   with_count(m, [&](auto count) {
     gather<decltype(count)::value>(n, start_.data(), cell_.data(), w_.data(), f, q, parallel);
   });
