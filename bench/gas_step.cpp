@@ -11,13 +11,17 @@
 //
 // Counters: p_iter (pressure solver iterations per step), mom_iter (the three momentum
 // solves' iterations per step), factor (pressure preconditioner factorizations per step),
-// cfl. Compare the CPU column on a loaded machine. Not part of ctest. Run:
+// cfl. BM_kernel/*: the coupling kernel's passes (below). Compare the CPU column on a loaded
+// machine. Not part of ctest. Run:
 //   build/bin/wetbed_gas_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <wetbed/coupling.hpp>
 #include <wetbed/gas.hpp>
+#include <wetbed/particles.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -103,5 +107,57 @@ void BM_gas_step(benchmark::State &state, const std::string &solver, double dt) 
 BENCHMARK_CAPTURE(BM_gas_step, cg_dt1e-4, std::string("cg"), 1e-4)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_gas_step, bicgstab_dt1e-4, std::string("bicgstab"), 1e-4)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_gas_step, cg_dt2e-4, std::string("cg"), 2e-4)->Unit(benchmark::kMillisecond);
+
+// The coupling kernel on the Tang bed as the spout scene runs it (15 x 2 x 60 cells of
+// 10 mm, 12,000 particles of d = 3 mm in the lower 0.25 m, divided void fraction): the
+// build of the weights, the void fraction's one-field scatter and gather, the exchange's
+// four-field scatter, on the threads of --benchmark_... (OMP_NUM_THREADS).
+wetbed::ParticleStore tang_bed_particles() {
+  wetbed::ParticleStore p;
+  unsigned long long state = 12345;
+  auto uniform = [&] {  // a small LCG: the same bed on every machine
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return double(state >> 11) * 0x1.0p-53;
+  };
+  for (int k = 0; k < 12000; ++k)
+    p.add(0.0015 + uniform() * 0.147, 0.0015 + uniform() * 0.017, 0.0015 + uniform() * 0.25, 0.0015, 2505,
+          static_cast<std::uint64_t>(k), 0);
+  return p;
+}
+
+wetbed::coupling::Grid tang_grid() {
+  wetbed::coupling::Grid g;
+  g.n = {15, 2, 60};
+  g.lo = {0, 0, 0};
+  g.dx = {0.01, 0.01, 0.01};
+  return g;
+}
+
+void BM_kernel(benchmark::State &state, int what) {
+  using wetbed::coupling::Kernel;
+  const wetbed::ParticleStore p = tang_bed_particles();
+  const wetbed::coupling::Grid g = tang_grid();
+  Kernel k(g, wetbed::FluidScene::VoidScheme::divided, wetbed::FluidScene::Smoothing::diffusion, 0.0);
+  k.build(p);
+  std::vector<std::vector<double>> q(4, std::vector<double>(p.size(), 1e-9)), f(4, std::vector<double>(g.cells(), 0.0));
+  std::vector<std::span<const double>> qin(q.begin(), q.end());
+  std::vector<std::span<double>> fout(f.begin(), f.end());
+  std::vector<double> eps(g.cells(), 0.6), at(p.size());
+  for (auto _ : state) {
+    switch (what) {
+      case 0: k.build(p); break;
+      case 1: k.distribute(q[0], f[0]); break;
+      case 2: k.distribute_fields(std::span(qin.data(), 4), std::span(fout.data(), 4)); break;
+      default: k.interpolate(eps, at); break;
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_particle"] =
+      benchmark::Counter(double(p.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_kernel, build, 0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_kernel, scatter_1, 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_kernel, scatter_4, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_kernel, gather_1, 3)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
