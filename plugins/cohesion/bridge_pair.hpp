@@ -55,13 +55,13 @@ WB_BRIDGE_INLINE double rupture_distance(Rupture rule, double theta, double R, d
   return rule == Rupture::lian ? k * c : k * (c + 0.1 * c * c / R);
 }
 
-// The bridge loop's vector code for AVX2 machines next to the baseline, chosen at load
-// time. Both clones compute the same values: no FMA contraction (-ffp-contract=off) and
-// elementwise IEEE arithmetic only. GCC only: clang (14 at least, the fuzz preset's)
+// The bridge loop's vector code for AVX-512 (x86-64-v4, 8 lanes) and AVX2 machines next
+// to the baseline, chosen at load time. All clones compute the same values: no FMA
+// contraction (-ffp-contract=off) and elementwise IEEE arithmetic only. GCC only: clang (14 at least, the fuzz preset's)
 // rejects target_clones on the member templates below, so a clang build has one clone.
 #if defined(__x86_64__) && defined(__has_attribute) && !defined(__clang__)
 #if __has_attribute(target_clones) && !defined(WETBED_NO_TARGET_CLONES)
-#define WB_BRIDGE_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define WB_BRIDGE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #endif
 #endif
 #ifndef WB_BRIDGE_CLONES
@@ -205,9 +205,13 @@ class BridgeModel {
   // their forces, a loop without branches or calls that the compiler vectorises (the
   // capillary law and the lubrication coefficients); (4) the forces added to the pairs.
   static constexpr std::size_t kChunk = 256;
+  // the law's inputs: the compacted columns, or the batch's own when every pair acts
+  struct Inputs {
+    const double *__restrict S, *__restrict V, *__restrict ri, *__restrict rj, *__restrict r_eff, *__restrict m;
+  };
   struct Columns {
     double S[kChunk], V[kChunk], ri[kChunk], rj[kChunk], r_eff[kChunk], m[kChunk];
-    double fcap[kChunk], cn[kChunk], ct[kChunk], xn[kChunk], xt[kChunk];
+    double fcap[kChunk], cn[kChunk], ct[kChunk], xn[kChunk], xt[kChunk], m_cap[kChunk];
     std::uint32_t at[kChunk];
   };
 
@@ -225,7 +229,14 @@ class BridgeModel {
     bool finite = true;
     for (std::size_t p0 = 0; p0 < b.n; p0 += kChunk) {
       const std::size_t p1 = std::min(b.n, p0 + kChunk);
-      rupture_distances<Wall>(vol + p0, ri + p0, rj + p0, r_eff + p0, rupture + p0, p1 - p0);
+      const bool all_act = rupture_distances<Wall>(gap + p0, vol + p0, ri + p0, rj + p0, r_eff + p0, rupture + p0, p1 - p0);
+      if (all_act) {
+        // every pair of the chunk has a bridge that acts (a settled wet bed): the law
+        // reads the batch's columns, and the forces are added in order (vectorised)
+        forces<Wall, Lub>({gap + p0, vol + p0, ri + p0, rj + p0, r_eff + p0, m_eff + p0}, c, p1 - p0, b.dt);
+        finite = add_forces<Lub>(b, c, p0, p1 - p0) && finite;
+        continue;
+      }
       std::size_t live = 0;
       for (std::size_t p = p0; p < p1; ++p) {
         c.at[live] = static_cast<std::uint32_t>(p);
@@ -239,7 +250,7 @@ class BridgeModel {
         // ruptures the bridge
         live += (vol[p] > 0.0) & !(gap[p] > rupture[p]);
       }
-      forces<Wall, Lub>(c, live, b.dt);
+      forces<Wall, Lub>({c.S, c.V, c.ri, c.rj, c.r_eff, c.m}, c, live, b.dt);
       for (std::size_t q = 0; q < live; ++q) {
         const std::size_t p = c.at[q];
         double f = -c.fcap[q];
@@ -257,23 +268,66 @@ class BridgeModel {
     if (!finite) report_non_finite(b);
   }
 
+  // The forces of a chunk whose pairs all act, added to pairs p0 ... p0 + n - 1 (the same
+  // operations as the compacted path's scatter); whether they are all finite.
+  template <bool Lub>
+  WB_BRIDGE_CLONES static bool add_forces(const wb_pair_batch &b, const Columns &c, std::size_t p0, std::size_t n) {
+    double *__restrict fn = b.fn + p0;
+    double *__restrict ftx = b.ftx + p0;
+    double *__restrict fty = b.fty + p0;
+    double *__restrict ftz = b.ftz + p0;
+    const double *__restrict vn = b.vn + p0;
+    const double *__restrict vtx = b.vtx + p0;
+    const double *__restrict vty = b.vty + p0;
+    const double *__restrict vtz = b.vtz + p0;
+    unsigned finite = 1;  // an AND of flags, no short-circuit: the loop stays vectorised
+    for (std::size_t q = 0; q < n; ++q) {
+      double f = -c.fcap[q];
+      if constexpr (Lub) {
+        f += c.cn[q] * vn[q];
+        ftx[q] -= c.ct[q] * vtx[q];
+        fty[q] -= c.ct[q] * vty[q];
+        ftz[q] -= c.ct[q] * vtz[q];
+        finite &= static_cast<unsigned>(std::isfinite(c.ct[q]));
+      }
+      finite &= static_cast<unsigned>(std::isfinite(f));
+      fn[q] += f;
+    }
+    return finite != 0;
+  }
+
+  // The rupture distance of every bridge of a chunk (vectorised); whether every pair of
+  // the chunk has a bridge that acts (gap not beyond S_c).
   template <bool Wall>
-  WB_BRIDGE_CLONES void rupture_distances(const double *__restrict vol, const double *__restrict ri,
-                                          const double *__restrict rj, const double *__restrict r_eff,
-                                          double *__restrict out, std::size_t n) const {
-    const Rupture rule = bp_.rupture;
+  WB_BRIDGE_CLONES bool rupture_distances(const double *__restrict gap, const double *__restrict vol,
+                                          const double *__restrict ri, const double *__restrict rj,
+                                          const double *__restrict r_eff, double *__restrict out,
+                                          std::size_t n) const {
+    // one loop per rule: GCC keeps a loop-invariant rule inside the vector loop and
+    // computes both (Willett's division for Lian's bridges too)
+    if (bp_.rupture == Rupture::lian) return rupture_distances<Wall, Rupture::lian>(gap, vol, ri, rj, r_eff, out, n);
+    return rupture_distances<Wall, Rupture::willett>(gap, vol, ri, rj, r_eff, out, n);
+  }
+  template <bool Wall, Rupture Rule>
+  WB_BRIDGE_INLINE bool rupture_distances(const double *__restrict gap, const double *__restrict vol,
+                                          const double *__restrict ri, const double *__restrict rj,
+                                          const double *__restrict r_eff, double *__restrict out,
+                                          std::size_t n) const {
     const double theta = bp_.theta;
+    unsigned all_act = 1;
     for (std::size_t p = 0; p < n; ++p) {
       const bool bridge = vol[p] > 0.0;
       // a stand-in volume for pairs without a bridge keeps the cube root off zero
       const double root = cbrt_positive(bridge ? vol[p] : 1.0);
-      const double Sc = rupture_distance(rule, theta, shape<Wall>(ri[p], rj[p], r_eff[p]).R, root);
+      const double Sc = rupture_distance(Rule, theta, shape<Wall>(ri[p], rj[p], r_eff[p]).R, root);
       out[p] = bridge ? Sc : out[p];  // written for bridges only (a blend, no branch)
+      all_act &= static_cast<unsigned>(bridge) & static_cast<unsigned>(!(gap[p] > Sc));
     }
+    return all_act != 0;
   }
 
   template <bool Wall, bool Lub>
-  WB_BRIDGE_CLONES void forces(Columns &c, std::size_t live, double dt) const {
+  WB_BRIDGE_CLONES void forces(const Inputs in, Columns &c, std::size_t live, double dt) const {
     const double min_gap = bp_.min_gap;
     const double inv_dt = dt > 0.0 ? 1.0 / dt : 0.0;
     // the lubrication radius from R = 2 r_eff (2 R_i for a wall): r_eff, or Tang's
@@ -284,14 +338,14 @@ class BridgeModel {
     unsigned small = 1;
     for (std::size_t q = 0; q < live; ++q) {
       // (the shape here, not in the compaction: a law's unused radii cost nothing)
-      const BridgeShape s = shape<Wall>(c.ri[q], Wall ? 0.0 : c.rj[q], c.r_eff[q]);
-      c.fcap[q] = law_.force(s, std::max(c.S[q], min_gap), c.V[q]);
+      const BridgeShape s = shape<Wall>(in.ri[q], Wall ? 0.0 : in.rj[q], in.r_eff[q]);
+      c.fcap[q] = law_.force(s, std::max(in.S[q], min_gap), in.V[q]);
       if constexpr (Lub) {
-        const Lubrication::Coefficients k = bp_.lub.closed_form(lub_radius * s.R, c.S[q]);
-        const Lubrication::StepArguments a = bp_.lub.step_arguments(k, c.m[q], dt);
+        const Lubrication::Coefficients k = bp_.lub.closed_form(lub_radius * s.R, in.S[q]);
+        const Lubrication::StepArguments a = bp_.lub.step_arguments(k, in.m[q], dt);
         c.cn[q] = k.normal;
         c.ct[q] = k.tangential;
-        c.m[q] = a.m_cap;
+        c.m_cap[q] = a.m_cap;
         c.xn[q] = a.x_n;
         c.xt[q] = a.x_t;
         small &= static_cast<unsigned>(a.x_n <= kExpm1SeriesRange) & static_cast<unsigned>(a.x_t <= kExpm1SeriesRange);
@@ -304,14 +358,14 @@ class BridgeModel {
       if (small)
         for (std::size_t q = 0; q < live; ++q) {
           const Lubrication::Coefficients k = Lubrication::step(
-              c.m[q], inv_dt, one_minus_exp_neg_small(c.xn[q]), one_minus_exp_neg_small(c.xt[q]));
+              c.m_cap[q], inv_dt, one_minus_exp_neg_small(c.xn[q]), one_minus_exp_neg_small(c.xt[q]));
           c.cn[q] = k.normal;
           c.ct[q] = k.tangential;
         }
       else
         for (std::size_t q = 0; q < live; ++q) {
           const Lubrication::Coefficients k =
-              Lubrication::step(c.m[q], inv_dt, one_minus_exp_neg(c.xn[q]), one_minus_exp_neg(c.xt[q]));
+              Lubrication::step(c.m_cap[q], inv_dt, one_minus_exp_neg(c.xn[q]), one_minus_exp_neg(c.xt[q]));
           c.cn[q] = k.normal;
           c.ct[q] = k.tangential;
         }

@@ -352,6 +352,51 @@ TEST_P(EveryLaw, SymmetricAndNewtonsThirdLaw) {
   EXPECT_EQ(b.tqz[0], 0.0);
 }
 
+TEST_P(EveryLaw, ChunksWhereEveryPairActsAgreeBitwiseWithCompactedOnes) {
+  // The bridge loop runs a chunk (256 pairs) whose pairs all have an acting bridge on the
+  // batch's own columns, any other chunk on compacted columns. Both must give the same
+  // bits: the same 300 bridges (two chunks, particle pairs and wall pairs, overlap and
+  // gaps, stiff and soft lubrication) run once all acting, and once with a pair without a
+  // bridge and a pair beyond its rupture distance in each chunk.
+  const std::string law = GetParam();
+  for (const bool wall : {false, true}) {
+    auto m = cohesion::make(law, params(25.0, {{"viscosity", 0.02}}));
+    constexpr size_t n = 300;
+    BridgeBatch all(n, wall, 2e-5), mixed(n, wall, 2e-5);
+    for (size_t p = 0; p < n; ++p) {
+      const double u = static_cast<double>(p) / n;
+      const double r2 = wall ? 0.0 : kRp * (0.5 + u);
+      const double V = (1e-3 + 0.02 * u) * kRp * kRp * kRp;
+      Pair q = pair_of(kRp, r2, (static_cast<double>(p % 7) - 2.0) * 1.3e-5);
+      q.vn = 0.05 * std::sin(static_cast<double>(p));
+      q.vt = {0.1 * std::cos(static_cast<double>(p)), 0.0, 0.02};
+      q.m_eff *= p % 5 == 0 ? 1e-3 : 1.0;  // x > 40/256 in some chunks: the doubling path
+      all.set_pair(p, q);
+      all.volume[p] = V;
+      const bool beyond = p == 17 || p == 283;
+      if (beyond) q.gap = 2.0 * lian(V, rad(25.0));
+      mixed.set_pair(p, q);
+      mixed.volume[p] = p == 40 || p == 260 ? 0.0 : V;
+    }
+    all.run(*m);
+    mixed.run(*m);
+    for (size_t p = 0; p < n; ++p) {
+      const bool idle = p == 17 || p == 283 || p == 40 || p == 260;
+      if (idle) {
+        EXPECT_EQ(mixed.fn[p], 0.0) << law << " pair " << p;
+        EXPECT_EQ(mixed.ftx[p], 0.0) << law << " pair " << p;
+        continue;
+      }
+      EXPECT_EQ(all.fn[p], mixed.fn[p]) << law << " wall " << wall << " pair " << p;
+      EXPECT_EQ(all.ftx[p], mixed.ftx[p]) << law << " wall " << wall << " pair " << p;
+      EXPECT_EQ(all.ftz[p], mixed.ftz[p]) << law << " wall " << wall << " pair " << p;
+      EXPECT_EQ(all.rupture[p], mixed.rupture[p]) << law << " wall " << wall << " pair " << p;
+      EXPECT_NE(all.fn[p], 0.0);
+    }
+    EXPECT_EQ(mixed.rupture[40], -1.0);  // no bridge: untouched
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Cohesion, EveryLaw, ::testing::ValuesIn(cohesion::kLaws),
                          [](const auto &p) { return std::string(p.param); });
 
