@@ -280,15 +280,17 @@ class BridgeModel {
     const double *__restrict vtx = b.vtx + p0;
     const double *__restrict vty = b.vty + p0;
     const double *__restrict vtz = b.vtz + p0;
+    // (the columns as plain pointers: GCC 12 does not vectorise the loop on c.fcap[q])
+    const double *__restrict fcap = c.fcap, *__restrict cn = c.cn, *__restrict ct = c.ct;
     unsigned finite = 1;  // an AND of flags, no short-circuit: the loop stays vectorised
     for (std::size_t q = 0; q < n; ++q) {
-      double f = -c.fcap[q];
+      double f = -fcap[q];
       if constexpr (Lub) {
-        f += c.cn[q] * vn[q];
-        ftx[q] -= c.ct[q] * vtx[q];
-        fty[q] -= c.ct[q] * vty[q];
-        ftz[q] -= c.ct[q] * vtz[q];
-        finite &= static_cast<unsigned>(std::isfinite(c.ct[q]));
+        f += cn[q] * vn[q];
+        ftx[q] -= ct[q] * vtx[q];
+        fty[q] -= ct[q] * vty[q];
+        ftz[q] -= ct[q] * vtz[q];
+        finite &= static_cast<unsigned>(std::isfinite(ct[q]));
       }
       finite &= static_cast<unsigned>(std::isfinite(f));
       fn[q] += f;
