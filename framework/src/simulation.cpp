@@ -406,7 +406,8 @@ void Simulation::pair_pass(bool walls, bool diagnose) {
 }
 
 // The pair loop, compiled once per (walls, rolling, wet) combination so that none of
-// these choices is a per-pair branch; the dry pass has no liquid code at all.
+// these choices is a per-pair branch; the dry pass has no liquid code at all. kStride:
+// the history stride when it is a common one (3 dry, 4 wet), 0 for any other (run time).
 template <bool walls, bool roll, bool wet, std::size_t kStride>
 void Simulation::pair_pass_t(bool diagnose) {
   PairRows &rows = walls ? nl_.wall_pairs() : nl_.particle_pairs();
