@@ -114,35 +114,17 @@ StepReport GasSolver::Impl::advance(double dt) {
   velocity_scale = std::max(velocity_scale, std::hypot(s.gravity[0], s.gravity[1], s.gravity[2]) * dt);
   // The three components are independent (own matrix, solver and right-hand side, shared
   // inputs read only): they run concurrently, each with its own report, combined in
-  // component order (the same result on any number of threads). Six tasks, each solve
-  // after its own assembly only, so that two threads share three components evenly: on
-  // the Tang bed whole components (195, 152, 135 us) left one thread idle a third of the
-  // time; as tasks one thread assembles y and z while the other solves x.
+  // component order (the same result on any number of threads); on two threads the first
+  // free one takes the third.
   std::array<StepReport, 3> part;
   std::array<std::exception_ptr, 3> failure;
-  [[maybe_unused]] char assembled[3] = {};  // task dependence tokens (used by the pragmas only)
-#pragma omp parallel num_threads(std::min(3, omp_get_max_threads()))
-#pragma omp single
-  {
-    for (int a = 0; a < 3; ++a) {
-#pragma omp task firstprivate(a) depend(out : assembled[a])
-      {
-        try {
-          assemble_momentum(a, dt);
-        } catch (...) {
-          failure[std::size_t(a)] = std::current_exception();
-        }
-      }
-    }
-    for (int a = 0; a < 3; ++a) {
-#pragma omp task firstprivate(a) depend(in : assembled[a])
-      {
-        if (!failure[std::size_t(a)]) try {
-            solve_momentum(a, part[std::size_t(a)]);
-          } catch (...) {
-            failure[std::size_t(a)] = std::current_exception();
-          }
-      }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min(3, omp_get_max_threads()))
+  for (int a = 0; a < 3; ++a) {
+    try {
+      assemble_momentum(a, dt);
+      solve_momentum(a, part[std::size_t(a)]);
+    } catch (...) {
+      failure[std::size_t(a)] = std::current_exception();
     }
   }
   for (const std::exception_ptr &f : failure)
