@@ -27,6 +27,8 @@ struct Grid {
   std::array<double, 3> h{1, 1, 1}, lo{0, 0, 0};
 
   std::size_t n_cells() const { return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]); }
+  // 1 / h per axis: the step's loops multiply by these instead of dividing per face
+  std::array<double, 3> inv_h() const { return {1.0 / h[0], 1.0 / h[1], 1.0 / h[2]}; }
   std::array<int, 3> face_dims(int a) const {
     std::array<int, 3> d = n;
     d[a] += 1;

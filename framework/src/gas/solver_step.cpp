@@ -88,7 +88,7 @@ StepReport GasSolver::Impl::advance(double dt) {
   if (s.viscosity > 0) {
     const std::size_t nx = std::size_t(g.n[0]), ny = std::size_t(g.n[1]);
     const double *u0 = u[0].data(), *u1 = u[1].data(), *u2 = u[2].data();
-    const double inv_h[3] = {1.0 / g.h[0], 1.0 / g.h[1], 1.0 / g.h[2]};
+    const std::array<double, 3> inv_h = g.inv_h();
     std::size_t i = 0;
     for (int iz = 0; iz < g.n[2]; ++iz)
       for (int iy = 0; iy < g.n[1]; ++iy)
@@ -157,9 +157,9 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
   // the grid's and the step's constants as factors: a division per term and face was a
   // third of the assembly's time
   const double rho_dt = rho / dt;
-  std::array<double, 3> inv_h{}, mu_h2{}, half_rho_h{};
+  const std::array<double, 3> inv_h = g.inv_h();
+  std::array<double, 3> mu_h2{}, half_rho_h{};
   for (std::size_t d = 0; d < 3; ++d) {
-    inv_h[d] = 1.0 / g.h[d];
     mu_h2[d] = mu / (g.h[d] * g.h[d]);
     half_rho_h[d] = conv ? 0.5 * rho / g.h[d] : 0.0;
   }
@@ -394,11 +394,9 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
   };
   // factors instead of a division per face (as in the momentum assembly)
   const double inv_dt = 1.0 / dt;
-  std::array<double, 3> inv_h{}, inv_h2{};
-  for (std::size_t d = 0; d < 3; ++d) {
-    inv_h[d] = 1.0 / g.h[d];
-    inv_h2[d] = 1.0 / (g.h[d] * g.h[d]);
-  }
+  const std::array<double, 3> inv_h = g.inv_h();
+  std::array<double, 3> inv_h2{};
+  for (std::size_t d = 0; d < 3; ++d) inv_h2[d] = 1.0 / (g.h[d] * g.h[d]);
   std::size_t ci = 0;  // the cell index
   for (int iz = 0; iz < g.n[2]; ++iz)
     for (int iy = 0; iy < g.n[1]; ++iy)
