@@ -14,9 +14,9 @@
 // cfl. BM_kernel/*: the coupling kernel's passes (below). Compare the CPU column on a loaded
 // machine. Not part of ctest. Run:
 //   build/bin/wetbed_gas_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-#include <wetbed/coupling.hpp>
-#include <wetbed/gas.hpp>
-#include <wetbed/particles.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/gas.hpp>
+#include <wetbed/kernel/particles.hpp>
 
 #include <benchmark/benchmark.h>
 

@@ -29,11 +29,11 @@
 //   build/bin/wetbed_microbench [--benchmark_filter=hertz] [--benchmark_repetitions=5]
 // WETBED_BENCH_PLUGIN_DIR and WETBED_BENCH_CONFIGS (environment) override the plugin
 // folder of the build tree and the scene folder of the source tree.
-#include <wetbed/neighbour.hpp>
-#include <wetbed/output.hpp>
-#include <wetbed/particles.hpp>
+#include <wetbed/kernel/neighbour.hpp>
+#include <wetbed/kernel/output.hpp>
+#include <wetbed/kernel/particles.hpp>
 #include <wetbed/plugin_abi.h>
-#include <wetbed/registry.hpp>
+#include <wetbed/kernel/registry.hpp>
 
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>

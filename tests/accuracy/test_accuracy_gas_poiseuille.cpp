@@ -5,7 +5,7 @@
 // ghost cells are O(h^2)). Prints the table; label accuracy (ctest -L accuracy).
 #include <gtest/gtest.h>
 
-#include <wetbed/gas.hpp>
+#include <wetbed/kernel/gas.hpp>
 
 #include "gas_cases.hpp"
 

@@ -17,8 +17,8 @@
 // Label long: nine runs, about a minute on one core.
 #include "run_helpers.hpp"
 
-#include <wetbed/coupling.hpp>
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

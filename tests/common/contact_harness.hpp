@@ -8,9 +8,9 @@
 //   b.fn[0] ...
 #pragma once
 
-#include <wetbed/output.hpp>
+#include <wetbed/kernel/output.hpp>
 #include <wetbed/plugin_abi.h>
-#include <wetbed/registry.hpp>
+#include <wetbed/kernel/registry.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

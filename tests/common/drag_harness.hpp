@@ -6,7 +6,7 @@
 #pragma once
 
 #include <wetbed/plugin_abi.h>
-#include <wetbed/registry.hpp>
+#include <wetbed/kernel/registry.hpp>
 
 #include <nlohmann/json.hpp>
 

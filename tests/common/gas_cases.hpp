@@ -1,7 +1,7 @@
 // Set-ups shared by the gas-solver tests (tests/unit/test_gas_*.cpp, tests/accuracy).
 #pragma once
 
-#include <wetbed/gas.hpp>
+#include <wetbed/kernel/gas.hpp>
 
 #include <cmath>
 #include <span>

@@ -16,8 +16,8 @@
 // replaced by the next run with the same tag and pid).
 #pragma once
 
-#include <wetbed/registry.hpp>
-#include <wetbed/scene.hpp>
+#include <wetbed/kernel/registry.hpp>
+#include <wetbed/kernel/scene.hpp>
 
 #include <nlohmann/json.hpp>
 

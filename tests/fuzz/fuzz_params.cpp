@@ -3,10 +3,10 @@
 // Input: "MODEL\n{parameters as JSON}"; a first line that names no model of the family
 // picks one by its hash, so every model is reached. Validation may reject (issues), and
 // create may refuse (PluginError with the plugin's message); nothing else may happen.
-#include <wetbed/errors.hpp>
-#include <wetbed/output.hpp>
-#include <wetbed/registry.hpp>
-#include <wetbed/scene.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/output.hpp>
+#include <wetbed/kernel/registry.hpp>
+#include <wetbed/kernel/scene.hpp>
 
 #include <cstddef>
 #include <cstdint>

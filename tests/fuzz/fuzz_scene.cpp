@@ -3,9 +3,9 @@
 // override (after a line "#sets"). Everything is allowed to be rejected — as an
 // InputError (the documented path for bad input) — and nothing else may happen: no other
 // exception, no crash, leak or undefined behaviour (ASan + UBSan in the fuzz build).
-#include <wetbed/errors.hpp>
-#include <wetbed/registry.hpp>
-#include <wetbed/scene.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/registry.hpp>
+#include <wetbed/kernel/scene.hpp>
 
 #include <cstddef>
 #include <cstdint>

@@ -1,10 +1,10 @@
 // Loader tests: every deliberately broken library in broken/ is refused with its
 // documented one-line reason and the process survives; the good library is found,
 // listed with its schema, and its models run through the registry.
-#include <wetbed/errors.hpp>
+#include <wetbed/kernel/errors.hpp>
 #include <wetbed/plugin_abi.h>
-#include <wetbed/registry.hpp>
-#include <wetbed/scene.hpp>
+#include <wetbed/kernel/registry.hpp>
+#include <wetbed/kernel/scene.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 // did_you_mean: closest candidate by optimal-string-alignment distance,
 // case-insensitive, accepted when the distance is at most max(2, len/3).
-#include <wetbed/errors.hpp>
-#include <wetbed/scene.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/scene.hpp>
 
 #include <gtest/gtest.h>
 

@@ -50,7 +50,7 @@ set(prefix "${WORK_DIR}/prefix")
 
 # 1. install
 run_step("cmake --install" ${CMAKE_COMMAND} --install "${WETBED_BINARY_DIR}" --prefix "${prefix}")
-foreach(f include/wetbed/plugin_abi.h include/wetbed/plugin_sdk.hpp include/wetbed/registry.hpp
+foreach(f include/wetbed/plugin_abi.h include/wetbed/plugin_sdk.hpp include/wetbed/kernel/registry.hpp
           bin/wetbed ${INSTALL_LIBDIR}/libwetbed.so
           ${INSTALL_LIBDIR}/cmake/wetbed/wetbedConfig.cmake
           ${INSTALL_LIBDIR}/cmake/wetbed/wetbedConfigVersion.cmake
@@ -170,7 +170,7 @@ add_executable(embed main.cpp)
 target_link_libraries(embed PRIVATE wetbed::wetbed)
 ]=])
 file(WRITE "${embed_src}/main.cpp" [=[
-#include <wetbed/registry.hpp>
+#include <wetbed/kernel/registry.hpp>
 #include <iostream>
 int main() {
   wetbed::PluginRegistry r;

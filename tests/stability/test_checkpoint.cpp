@@ -5,7 +5,7 @@
 // to an older one and says so; a resume whose models differ is refused with the list.
 #include "run_helpers.hpp"
 
-#include <wetbed/checkpoint.hpp>
+#include <wetbed/kernel/checkpoint.hpp>
 
 #include <gtest/gtest.h>
 

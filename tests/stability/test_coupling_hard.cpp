@@ -3,8 +3,8 @@
 // and report what its guards did.
 #include "run_helpers.hpp"
 
-#include <wetbed/coupling.hpp>
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

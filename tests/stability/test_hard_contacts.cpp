@@ -3,7 +3,7 @@
 // limit. Binary collisions through the kernel (Simulation), no gravity.
 #include "run_helpers.hpp"
 
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

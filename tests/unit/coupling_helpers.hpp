@@ -2,9 +2,9 @@
 // drag closure (tests/unit/plugins/test_drag.cpp), and a small fluidised-bed scene.
 #pragma once
 
-#include <wetbed/errors.hpp>
-#include <wetbed/registry.hpp>
-#include <wetbed/scene.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/registry.hpp>
+#include <wetbed/kernel/scene.hpp>
 
 #include <nlohmann/json.hpp>
 

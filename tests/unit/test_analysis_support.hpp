@@ -2,8 +2,8 @@
 // plugin loaded through the registry, and a temporary output folder.
 #pragma once
 
-#include <wetbed/output.hpp>
-#include <wetbed/registry.hpp>
+#include <wetbed/kernel/output.hpp>
+#include <wetbed/kernel/registry.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

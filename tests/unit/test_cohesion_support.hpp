@@ -5,7 +5,7 @@
 #include "contact_harness.hpp"
 
 #include <wetbed/plugin_abi.h>
-#include <wetbed/registry.hpp>
+#include <wetbed/kernel/registry.hpp>
 
 #include <nlohmann/json.hpp>
 

@@ -6,8 +6,8 @@
 // the divided void fraction is exact there), for models A and B, over U = 0.05 .. 2 m/s.
 #include "coupling_helpers.hpp"
 
-#include <wetbed/coupling.hpp>
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

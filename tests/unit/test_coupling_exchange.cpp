@@ -5,7 +5,7 @@
 // guards change what they say and count it.
 #include "coupling_helpers.hpp"
 
-#include <wetbed/coupling.hpp>
+#include <wetbed/kernel/coupling.hpp>
 
 #include <gtest/gtest.h>
 

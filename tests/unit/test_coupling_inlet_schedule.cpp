@@ -6,10 +6,10 @@
 #include "coupling_helpers.hpp"
 #include "gas_cases.hpp"
 
-#include <wetbed/coupling.hpp>
-#include <wetbed/errors.hpp>
-#include <wetbed/gas.hpp>
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/gas.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

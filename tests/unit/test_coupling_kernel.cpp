@@ -5,7 +5,7 @@
 // The build's weights are those of the formulas, written plainly here, bit for bit and in
 // the same order on any thread count; the fused passes equal one pass per field bitwise;
 // many particles scatter in the documented fixed chunks, the same on any thread count.
-#include <wetbed/coupling.hpp>
+#include <wetbed/kernel/coupling.hpp>
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,8 @@
 // run reports the gas part of summary.json; a fluid adds its timer rows.
 #include "coupling_helpers.hpp"
 
-#include <wetbed/coupling.hpp>
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 #include "coupling_helpers.hpp"
 #include "run_helpers.hpp"
 
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

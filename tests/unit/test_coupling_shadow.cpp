@@ -1,4 +1,4 @@
-// Shadow closures (effects.shadow, framework/src/shadow.hpp): a closure shadowing the
+// Shadow closures (effects.shadow, framework/src/engine/shadow.hpp): a closure shadowing the
 // driving one gives ratio 1 in every bin; Schiller-Naumann over Stokes on a dilute state
 // gives 1 + 0.15 Re_p^0.687 per bin; a bridge law over itself gives 1, and over itself
 // with twice the surface tension 2 (the capillary force is linear in gamma, the
@@ -6,12 +6,12 @@
 // shadows; bad input names its path.
 #include "coupling_helpers.hpp"
 #include "run_helpers.hpp"
-#include "shadow.hpp"
+#include "engine/shadow.hpp"
 
-#include <wetbed/coupling.hpp>
-#include <wetbed/errors.hpp>
-#include <wetbed/output.hpp>
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/output.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

@@ -8,8 +8,8 @@
 // and a few thousand steps.
 #include "coupling_helpers.hpp"
 
-#include <wetbed/coupling.hpp>
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // Ergun equation, and a 45 m/s distributor jet into a low-eps bed at CFL > 1.
 #include <gtest/gtest.h>
 
-#include <wetbed/gas.hpp>
+#include <wetbed/kernel/gas.hpp>
 
 #include "gas_cases.hpp"
 

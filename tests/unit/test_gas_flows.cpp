@@ -3,7 +3,7 @@
 // with a changing void fraction.
 #include <gtest/gtest.h>
 
-#include <wetbed/gas.hpp>
+#include <wetbed/kernel/gas.hpp>
 
 #include "gas_cases.hpp"
 

@@ -3,8 +3,8 @@
 // round-trips bitwise.
 #include <gtest/gtest.h>
 
-#include <wetbed/errors.hpp>
-#include <wetbed/gas.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/gas.hpp>
 
 #include "gas_cases.hpp"
 

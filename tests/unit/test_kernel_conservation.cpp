@@ -4,7 +4,7 @@
 // every contact-model combination.
 #include "run_helpers.hpp"
 
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 // identical summary.json observables; 1 and 2 threads agree to 1e-9 relative.
 #include "run_helpers.hpp"
 
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // nearly every step): the trajectories must agree to round-off.
 #include "run_helpers.hpp"
 
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

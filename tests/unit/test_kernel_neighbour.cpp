@@ -6,9 +6,9 @@
 // every pair that is in contact now (the skin/2 rebuild rule).
 #include "run_helpers.hpp"
 
-#include <wetbed/neighbour.hpp>
-#include <wetbed/particles.hpp>
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/neighbour.hpp>
+#include <wetbed/kernel/particles.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The run's output folder: atomic writes, refusal to clobber an earlier run, failures
 // with clear messages, path escapes, and appended files published at flush/finalize.
-#include <wetbed/errors.hpp>
-#include <wetbed/output.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/output.hpp>
 
 #include <gtest/gtest.h>
 

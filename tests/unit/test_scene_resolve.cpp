@@ -1,8 +1,8 @@
 // Scene resolution: defaults filled, walls as point/normal, the resolved scene and its
 // round trip; --set overrides; malformed JSON with file:line:column; load_scene.
-#include <wetbed/errors.hpp>
-#include <wetbed/registry.hpp>
-#include <wetbed/scene.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/registry.hpp>
+#include <wetbed/kernel/scene.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // Scene validation: every class of error gives an Issue with the right JSON path, the
 // offending value and a helpful message; all issues are collected at once.
-#include <wetbed/errors.hpp>
-#include <wetbed/registry.hpp>
-#include <wetbed/scene.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/registry.hpp>
+#include <wetbed/kernel/scene.hpp>
 
 #include <gtest/gtest.h>
 

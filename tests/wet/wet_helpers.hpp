@@ -5,7 +5,7 @@
 
 #include "run_helpers.hpp"
 
-#include <wetbed/simulation.hpp>
+#include <wetbed/kernel/simulation.hpp>
 
 #include <cmath>
 #include <numbers>

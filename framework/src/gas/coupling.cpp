@@ -1,7 +1,9 @@
 // Gas-particle coupling: void fraction, drag stage per particle batch, exchange terms,
 // per-particle forces, and the gas step schedule (coupling.hpp).
-#include <wetbed/coupling.hpp>
-#include <wetbed/errors.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/errors.hpp>
+
+#include "core/parallel.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -14,8 +16,6 @@ namespace wetbed::coupling {
 
 namespace {
 constexpr std::size_t kDragBatch = 1024;  // particles per closure call
-// Below this many particles the per-particle loops stay on one thread (as the pair pass).
-constexpr std::size_t kParallelMinParticles = 8192;
 constexpr double kPi = std::numbers::pi;
 
 double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
@@ -172,9 +172,7 @@ wb_particle_batch Exchange::driving_batch(const ParticleStore &p, std::size_t b0
   batch.slip = b_slip_.data() + b0;
   batch.re = b_re_.data() + b0;
   batch.f_hat = b_fhat_.data() + b0;
-  wb_error err{};
-  if (drag_->desc().compute_particles(drag_->self(), &batch, &err) != 0)
-    throw PluginError("drag model " + drag_->label() + " reported an error: " + err.message);
+  drag_->compute_particles(batch, "drag");
   return batch;
 }
 
@@ -203,9 +201,7 @@ double Exchange::f_hat(double d, double eps, double slip) const {
   b.slip = &slip;
   b.re = &re;
   b.f_hat = &fh;
-  wb_error err{};
-  if (drag_->desc().compute_particles(drag_->self(), &b, &err) != 0)
-    throw PluginError("drag model " + drag_->label() + " reported an error: " + err.message);
+  drag_->compute_particles(b, "drag");
   return fh;
 }
 

@@ -9,8 +9,8 @@
 // gas steps when every > 1, and the gas fraction the state view shows), the cell fields,
 // the guard counts and the running sums of summary.json "fluid". Not saved: the kernel
 // weights (rebuilt from the positions at the start of every gas step) and batch scratch.
-#include <wetbed/checkpoint.hpp>
-#include <wetbed/coupling.hpp>
+#include <wetbed/kernel/checkpoint.hpp>
+#include <wetbed/kernel/coupling.hpp>
 
 namespace wetbed::coupling {
 

@@ -1,9 +1,9 @@
 // The gas solver's public side (gas.hpp): validation of the settings, the boundary
 // patches laid on the grid, inputs, outputs and checkpoints. The step itself is in
 // solver_step.cpp.
-#include "solver_impl.hpp"
+#include "gas/solver_impl.hpp"
 
-#include <wetbed/errors.hpp>
+#include <wetbed/kernel/errors.hpp>
 
 #include <algorithm>
 #include <cmath>

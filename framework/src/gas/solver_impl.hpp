@@ -1,7 +1,7 @@
 // Internal state of the gas solver (gas.hpp), shared by its source files. Not installed.
 #pragma once
 
-#include <wetbed/gas.hpp>
+#include <wetbed/kernel/gas.hpp>
 
 // The gas grid's systems are small (thousands of unknowns): Eigen's OpenMP sparse
 // matrix-vector product (on when the library builds with OpenMP) costs far more in thread

@@ -27,9 +27,9 @@
 // at distance h/2; free-slip: zero tangential stress); inlets prescribe the superficial
 // inflow (gas velocity = inflow / eps of the adjacent cell) and zero tangential velocity;
 // outlets zero normal gradient of the velocity.
-#include "solver_impl.hpp"
+#include "gas/solver_impl.hpp"
 
-#include <wetbed/errors.hpp>
+#include <wetbed/kernel/errors.hpp>
 
 #include <omp.h>
 

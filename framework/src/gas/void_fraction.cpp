@@ -1,7 +1,9 @@
 // The coupling kernel: how a particle's volume (and force) is spread over the gas cells,
 // and how cell values are read at the particle with the same weights (coupling.hpp).
-#include <wetbed/coupling.hpp>
-#include <wetbed/errors.hpp>
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/errors.hpp>
+
+#include "core/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,8 +28,6 @@ constexpr double kGaussReach = 4.0;
 // Diffusion smoothing: sum over axes of D dt / dx^2 per explicit step (<= 0.5 keeps the
 // operator positive; 0.25 keeps it smooth).
 constexpr double kDiffusionNumber = 0.25;
-// Below this many particles the kernel's loops stay on one thread (as the pair pass).
-constexpr std::size_t kParallelMinParticles = 8192;
 }  // namespace
 
 Grid Grid::of(const gas::GasSettings &g) {

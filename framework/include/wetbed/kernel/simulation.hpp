@@ -1,0 +1,176 @@
+// The time loop: neighbour list -> pair stages (particles, then walls, the same stages)
+// -> body forces -> integration (velocity Verlet, translation and rotation) -> analysis
+// stages on their own schedules. Every stage is timed.
+#pragma once
+
+#include <wetbed/kernel/checkpoint.hpp>
+#include <wetbed/kernel/neighbour.hpp>
+#include <wetbed/kernel/output.hpp>
+#include <wetbed/kernel/particles.hpp>
+#include <wetbed/kernel/registry.hpp>
+#include <wetbed/kernel/scene.hpp>
+#include <wetbed/kernel/timing.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace wetbed {
+
+namespace coupling {
+class Coupling;
+}
+namespace shadow {
+class Shadow;
+}
+
+struct RunOptions {
+  int threads = 0;          // 0: OpenMP default
+  bool progress = false;    // progress line on stderr
+  double progress_interval = 1.0;  // s of wall time between progress lines
+};
+
+// A pair stage bound to its model instance.
+struct PairStage {
+  std::string name;  // "contact.normal"
+  std::unique_ptr<ModelInstance> instance;
+  std::size_t hist_offset = 0;  // first slot of this model in the pair's history
+  int timer = -1;
+};
+
+struct AnalysisStage {
+  std::string name;  // "analysis.vtk"
+  std::unique_ptr<ModelInstance> instance;
+  double start = 0, every = 0, next = 0;
+  int timer = -1;
+  std::string observables;  // last JSON text returned
+};
+
+class Simulation {
+ public:
+  // Creates models, inserts particles (throws InputError if they do not fit) and builds
+  // the first neighbour list. `out` may be null (no analysis output possible then).
+  Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt);
+  // The simulation keeps a reference to its scene: a temporary would dangle (ASan found
+  // tests doing that), so the scene must outlive the simulation.
+  Simulation(Scene &&, OutputDir *, const RunOptions &) = delete;
+  ~Simulation();
+
+  // Runs to scene.end. Throws NonFiniteError / PluginError; returns summary.json.
+  nlohmann::json run();
+  // Advances one step (used by tests and run()).
+  void step();
+
+  const ParticleStore &particles() const { return p_; }
+  double time() const { return time_; }
+  int threads() const { return nthreads_; }
+  std::uint64_t steps() const { return step_; }
+  const Timers &timers() const { return timers_; }
+  const NeighbourList &neighbours() const { return nl_; }
+  nlohmann::json time_step_report() const { return dt_report_; }
+  const coupling::Coupling *coupling() const { return coupling_.get(); }  // null without a fluid
+
+  // Checkpoints (checkpoint.hpp). save_state: the complete state as sections; `outputs`
+  // (growing output files' lengths) goes into "meta". load_state: into a Simulation just
+  // built from the same scene; run() then continues after the checkpoint's step, and with
+  // the same thread count ends bitwise identical to a run never interrupted.
+  ckpt::Sections save_state(const nlohmann::json &outputs = nlohmann::json::object());
+  void load_state(const ckpt::Sections &s);
+  // Liquid bookkeeping (all zero in a dry scene). films + bridges + removed = initial
+  // to round-off.
+  struct LiquidTotals {
+    double films = 0, bridges = 0, removed = 0, initial = 0;
+    std::size_t bridges_pp = 0, bridges_pw = 0;  // particle-particle, particle-wall
+  };
+  bool wet() const { return wet_; }
+  LiquidTotals liquid_totals() const;
+  // The bridge volume of the pair (a, b) of particle indices, or of particle a and wall
+  // `wall_index` when b < 0; 0 without a bridge or when the pair is not in the list.
+  double bridge_volume(std::uint32_t a, long long b) const;
+  std::uint64_t bridges_formed() const { return bridges_formed_; }
+  std::uint64_t bridges_ruptured() const { return bridges_ruptured_; }
+
+ private:
+  struct ThreadScratch;
+  void compute_forces();
+  void pair_pass(bool walls, bool diagnose);
+  // kStride: the pair-history stride as a constant (0: hist_stride_ at run time)
+  template <bool walls, bool roll, bool wet, std::size_t kStride>
+  void pair_pass_t(bool diagnose);
+  // liquid bridges
+  void apply_bridge_events(bool walls);
+  void release_bridges_before_build(const std::vector<std::uint32_t> *kept);
+  void rupture_bridge(std::uint32_t a, std::uint32_t b, bool wall, double volume);
+  double form_bridge(std::uint32_t a, std::uint32_t b, bool wall);
+  double film0(std::uint32_t a) const { return liquid_.initial_film(p_.radius[a], static_cast<std::size_t>(p_.set[a])); }
+  void fill_force_split();
+  void check_finite();
+  void check_batch_finite(const ThreadScratch &S, std::size_t k, const PairStage &st, bool walls) const;
+  void diagnose_non_finite();
+  void run_analysis(bool final_call);
+  bool remove_outlet_crossings(std::vector<std::uint32_t> &order);
+  void rebuild_if_needed();
+  wb_state_view make_view(bool final_call);
+  void check_time_step();
+  void write_checkpoint();
+
+  const Scene &scene_;
+  OutputDir *out_;
+  RunOptions opt_;
+  int nthreads_ = 1;
+  int nranges_ = 1;  // particle ranges of the pair loop and integrator: one per thread
+  ParticleStore p_;
+  NeighbourList nl_;
+  std::vector<PlaneWall> walls_, outlets_;
+  std::vector<std::string> wall_names_;
+  std::vector<wb_wall_view> wall_views_;
+  std::vector<double> wall_friction_;  // NaN = model's value
+  bool any_outlet_ = false;
+  std::vector<PairStage> stages_;
+  std::vector<AnalysisStage> analysis_;
+  std::size_t hist_stride_ = 0;
+  bool need_roll_ = false;
+  std::vector<std::unique_ptr<ThreadScratch>> scratch_;
+  std::vector<std::size_t> ranges_;
+  std::vector<std::uint32_t> row_active_;  // pairs in range per row, last pass (load balance)
+  Timers timers_;
+  int t_neigh_ = -1, t_pairs_ = -1, t_integrate_ = -1, t_body_ = -1;
+  double time_ = 0, dt_ = 0;
+  std::uint64_t step_ = 0, last_sort_ = 0, removed_ = 0;
+  std::uint64_t eval_step_ = 0;  // step whose forces are being evaluated (0: the initial ones)
+  double work_external_ = 0, elastic_energy_ = 0, wall_seconds_ = 0;
+  double max_disp2_ = 0;  // largest squared displacement since the last neighbour build
+  Timers::clock::time_point last_flush_ = Timers::clock::now();
+  double gx_ = 0, gy_ = 0, gz_ = 0;
+  nlohmann::json dt_report_;
+  // last evaluation's active pairs (for analysis views), filled only on demand
+  std::vector<std::uint32_t> view_pi_, view_pj_;
+  std::vector<std::uint8_t> view_wall_;
+  std::vector<double> view_gap_, view_fn_;
+  std::vector<wb_stage_timing> view_timings_;
+  bool want_pairs_in_view_ = false;
+  // run bookkeeping kept across a resume
+  double particle_steps_ = 0;
+  std::size_t n_initial_ = 0;
+  double next_checkpoint_ = 0;  // simulated time of the next checkpoint
+  bool resumed_ = false;        // load_state ran: no t = 0 analysis samples
+  int t_checkpoint_ = -1;
+  std::unique_ptr<coupling::Coupling> coupling_;  // null without a fluid
+  // liquid bridges: only with a cohesion stage
+  bool wet_ = false, need_films_ = false, want_split_ = false;
+  int cohesion_stage_ = -1;       // index into stages_
+  std::size_t bridge_slot_ = 0;   // the kernel's bridge-volume slot in the pair history
+  double contact_range_ = 0;      // range of pairs without a bridge (the dry stages')
+  LiquidSpec liquid_;
+  double liquid_initial_ = 0, liquid_removed_ = 0;
+  std::uint64_t bridges_formed_ = 0, bridges_ruptured_ = 0;
+  std::vector<double> view_bv_, view_fnc_;
+  std::vector<double> split_c_, split_w_;  // force split: contact xyz, cohesion xyz (sampling steps)
+  // effects.shadow (null without): closures evaluated beside the driving ones
+  std::unique_ptr<shadow::Shadow> shadow_;
+  bool shadow_capture_ = false;  // this evaluation copies the bridged pairs for it
+};
+
+}  // namespace wetbed

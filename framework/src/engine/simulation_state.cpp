@@ -1,0 +1,237 @@
+// Simulation checkpoints: save_state / load_state / write_checkpoint (checkpoint.hpp).
+//
+// What is saved is everything a step reads that is not a function of the scene: every
+// particle column (forces of the last evaluation included: the next half-kick uses them),
+// both pair lists with all history slots and the reference positions of the last build
+// (so the next rebuild happens on the same step), the counters, the thread ranges and the
+// per-row pair counts they are balanced by, the analysis schedules and last observables,
+// each model's own state, and the stage timers. There is no random number generator in
+// the time loop (insertion draws its positions before step 0), so no RNG state.
+// Wet scenes add section "liquid" (the film column travels with the particle columns; the
+// bridge volumes are a pair-history slot): the initial and removed liquid and the bridge
+// counters. Bridge events are applied within the step that records them, so none is
+// pending at a checkpoint. Scenes with a fluid add section "fluid" (coupling_state.cpp)
+// and the drag model's own state, if it keeps one.
+#include <wetbed/kernel/coupling.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/simulation.hpp>
+
+#include "engine/shadow.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+namespace wetbed {
+
+namespace {
+
+// "analysis[k]" for analysis stages (a model may appear twice), the stage name otherwise
+std::string model_section(const std::string &key) { return "model." + key; }
+
+void save_model(ckpt::Sections &s, const std::string &key, const ModelInstance &m) {
+  const auto &d = m.desc();
+  if (!d.get_state) return;
+  const void *data = nullptr;
+  std::size_t size = 0;
+  wb_error err{};
+  if (d.get_state(m.self(), &data, &size, &err) != 0)
+    throw PluginError(key + " (" + m.label() + ") could not save its state: " + err.message);
+  s.add(model_section(key), std::string(static_cast<const char *>(data), data ? size : 0));
+}
+
+void load_model(const ckpt::Sections &s, const std::string &key, const ModelInstance &m) {
+  const auto &d = m.desc();
+  const std::string *b = s.find(model_section(key));
+  if (!d.set_state) {
+    if (b) throw ckpt::CheckpointError(key + " (" + m.label() + ") keeps no state, but the checkpoint holds some for it");
+    return;
+  }
+  if (!b) throw ckpt::CheckpointError(key + " (" + m.label() + ") has state, but the checkpoint holds none for it");
+  wb_error err{};
+  if (d.set_state(m.self(), b->data(), b->size(), &err) != 0)
+    throw ckpt::CheckpointError(key + " (" + m.label() + ") refused its saved state: " + err.message);
+}
+
+}  // namespace
+
+ckpt::Sections Simulation::save_state(const nlohmann::json &outputs) {
+  ckpt::Sections s;
+  nlohmann::json meta = {{"wetbed_version", WETBED_VERSION},
+                         {"step", step_},
+                         {"time", time_},
+                         {"threads", nthreads_},
+                         {"particles", p_.size()},
+                         {"scene", scene_.resolved},
+                         {"models", scene_.resolved.value("models", nlohmann::json::array())},
+                         {"outputs", outputs}};
+  s.add("meta", meta.dump());
+
+  {
+    ckpt::Writer w;
+    auto cols = p_.double_columns();
+    w.pod<std::uint64_t>(p_.size());
+    w.pod<std::uint32_t>(static_cast<std::uint32_t>(cols.size()));
+    for (const auto &[name, v] : cols) {
+      w.str(name);
+      w.vec(*v);
+    }
+    w.vec(p_.id);
+    w.vec(p_.set);
+    s.add("particles", w.take());
+  }
+  {
+    ckpt::Writer w;
+    nl_.save_state(w);
+    s.add("neighbours", w.take());
+  }
+  {
+    ckpt::Writer w;
+    for (std::uint64_t v : {step_, eval_step_, last_sort_, removed_}) w.pod(v);
+    for (double v : {time_, work_external_, elastic_energy_, max_disp2_, wall_seconds_, particle_steps_,
+                     next_checkpoint_})
+      w.pod(v);
+    w.pod<std::uint64_t>(n_initial_);
+    w.pod<std::int32_t>(nranges_);
+    w.vec(ranges_);
+    w.vec(row_active_);
+    w.pod<std::uint64_t>(analysis_.size());
+    for (const AnalysisStage &a : analysis_) {
+      w.str(a.name);
+      w.pod(a.next);
+      w.str(a.observables);
+    }
+    w.pod<std::uint64_t>(timers_.entries().size());
+    for (const auto &e : timers_.entries()) {
+      w.str(e.name);
+      w.pod(e.calls);
+      w.pod(e.items);
+      w.pod(e.seconds);
+    }
+    s.add("kernel", w.take());
+  }
+  if (wet_) {
+    ckpt::Writer w;
+    w.pod(liquid_initial_);
+    w.pod(liquid_removed_);
+    w.pod(bridges_formed_);
+    w.pod(bridges_ruptured_);
+    s.add("liquid", w.take());
+  }
+  if (coupling_) {
+    s.add("fluid", coupling_->save_state());
+    save_model(s, "drag", coupling_->drag_model());
+  }
+  for (const PairStage &st : stages_) save_model(s, st.name, *st.instance);
+  for (std::size_t k = 0; k < analysis_.size(); ++k)
+    save_model(s, "analysis[" + std::to_string(k) + "]", *analysis_[k].instance);
+  if (shadow_) s.add("shadow", shadow_->save_state());
+  return s;
+}
+
+void Simulation::load_state(const ckpt::Sections &s) {
+  {
+    ckpt::Reader r(s.at("particles"), "particles");
+    const auto n = static_cast<std::size_t>(r.pod<std::uint64_t>());
+    const auto ncols = r.pod<std::uint32_t>();
+    auto cols = p_.double_columns();
+    if (ncols != cols.size())
+      r.fail(std::to_string(ncols) + " particle columns, this build has " + std::to_string(cols.size()));
+    p_.resize(n);
+    for (const auto &[name, v] : cols) {
+      const std::string got = r.str();
+      if (got != name) r.fail("column '" + got + "' where '" + name + "' was expected");
+      *v = r.vec<double>();
+      if (v->size() != n) r.fail("column '" + got + "' has the wrong length");
+    }
+    p_.id = r.vec<std::uint64_t>();
+    p_.set = r.vec<std::int32_t>();
+    if (p_.id.size() != n || p_.set.size() != n) r.fail("id or set column has the wrong length");
+    r.expect_done();
+  }
+  {
+    ckpt::Reader r(s.at("neighbours"), "neighbours");
+    nl_.load_state(r);
+    r.expect_done();
+  }
+  {
+    ckpt::Reader r(s.at("kernel"), "kernel");
+    for (std::uint64_t *v : {&step_, &eval_step_, &last_sort_, &removed_}) *v = r.pod<std::uint64_t>();
+    for (double *v : {&time_, &work_external_, &elastic_energy_, &max_disp2_, &wall_seconds_, &particle_steps_,
+                      &next_checkpoint_})
+      *v = r.pod<double>();
+    n_initial_ = static_cast<std::size_t>(r.pod<std::uint64_t>());
+    const int saved_ranges = r.pod<std::int32_t>();
+    auto ranges = r.vec<std::size_t>();
+    row_active_ = r.vec<std::uint32_t>();
+    if (row_active_.size() != p_.size()) r.fail("pair counts per row do not match the particles");
+    if (saved_ranges == nranges_) {
+      ranges_ = std::move(ranges);
+    } else {
+      // another thread count: the forces are summed in another order from here on
+      spdlog::warn("resuming with {} thread range(s) where the checkpoint had {}: the result agrees "
+                   "to round-off, not bitwise, with an uninterrupted run",
+                   nranges_, saved_ranges);
+      ranges_ = nl_.balanced_ranges(nranges_, &row_active_);
+    }
+    if (ranges_.size() != static_cast<std::size_t>(nranges_) + 1 || ranges_.back() != p_.size())
+      r.fail("thread ranges do not cover the particles");
+    const auto na = r.pod<std::uint64_t>();
+    if (na != analysis_.size())
+      r.fail(std::to_string(na) + " analysis stages, the scene has " + std::to_string(analysis_.size()));
+    for (AnalysisStage &a : analysis_) {
+      const std::string name = r.str();
+      if (name != a.name) r.fail("analysis stage '" + name + "' where '" + a.name + "' was expected");
+      a.next = r.pod<double>();
+      a.observables = r.str();
+    }
+    const auto nt = r.pod<std::uint64_t>();
+    if (nt != timers_.entries().size()) r.fail("the stage timers differ from this run's");
+    for (std::size_t t = 0; t < nt; ++t) {
+      Timers::Entry e;
+      e.name = r.str();
+      e.calls = r.pod<std::uint64_t>();
+      e.items = r.pod<std::uint64_t>();
+      e.seconds = r.pod<double>();
+      if (e.name != timers_.entries()[t].name) r.fail("timer '" + e.name + "' where '" + timers_.entries()[t].name + "' was expected");
+      timers_.restore(static_cast<int>(t), e);
+    }
+    r.expect_done();
+  }
+  // a section of a subsystem this scene does not have (or the reverse) is another run's
+  if (static_cast<bool>(s.find("liquid")) != wet_ || static_cast<bool>(s.find("fluid")) != static_cast<bool>(coupling_))
+    throw ckpt::CheckpointError("the checkpoint's liquid/fluid sections do not match this scene's effects.cohesion/fluid");
+  if (wet_) {
+    ckpt::Reader r(s.at("liquid"), "liquid");
+    liquid_initial_ = r.pod<double>();
+    liquid_removed_ = r.pod<double>();
+    bridges_formed_ = r.pod<std::uint64_t>();
+    bridges_ruptured_ = r.pod<std::uint64_t>();
+    r.expect_done();
+  }
+  if (coupling_) {
+    coupling_->load_state(s.at("fluid"), p_.size());
+    load_model(s, "drag", coupling_->drag_model());
+  }
+  for (const PairStage &st : stages_) load_model(s, st.name, *st.instance);
+  for (std::size_t k = 0; k < analysis_.size(); ++k)
+    load_model(s, "analysis[" + std::to_string(k) + "]", *analysis_[k].instance);
+  if (shadow_) shadow_->load_state(s.at("shadow"));
+  // (the per-range force buffers are zero between steps, and compute_forces resizes
+  // them when the particle count differs from the one they were sized for)
+  resumed_ = true;
+}
+
+void Simulation::write_checkpoint() {
+  ScopedTimer tm(timers_, t_checkpoint_, p_.size());
+  nlohmann::json outputs = nlohmann::json::object();
+  for (const auto &[name, length] : out_->sync_growing()) outputs[name] = length;
+  // the schedule first: the checkpoint holds the time of the one after it
+  const double every = scene_.checkpoint->every;
+  next_checkpoint_ = (std::floor((time_ + 0.5 * dt_) / every) + 1) * every;
+  const std::string bytes = ckpt::encode(save_state(outputs));
+  ckpt::write(out_->path(), step_, bytes, scene_.checkpoint->keep);
+  spdlog::info("checkpoint at t = {} s, step {} ({} bytes)", time_, step_, bytes.size());
+}
+
+}  // namespace wetbed

@@ -1,3 +1,0 @@
-#include <wetbed/cli.hpp>
-
-int main(int argc, char **argv) { return wetbed::cli_main(argc, argv); }
