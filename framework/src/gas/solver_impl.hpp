@@ -235,7 +235,21 @@ struct GasSolver::Impl {
   template <int A>
   void assemble_momentum_axis(double dt);
   void solve_momentum(int a, StepReport &rep);
+  // The pressure projection, in the order project() runs its steps.
   void project(double dt, StepReport &rep);
+  double pressure_face_coefficients();  // coef = e_m / a_P per face; returns max |u*|
+  double assemble_pressure(double dt);  // the increment's system pm, p_rhs; returns max |d eps/dt|
+  void solve_pressure(double dt, double umax_star, double ddt_max, StepReport &rep);  // p_x
+  [[noreturn]] void pressure_failure(const Eigen::VectorXd &res, int iterations, double error, double dt,
+                                     const StepReport &rep) const;
+  void correct_face_velocities();
+  void check_projected_fields(double dt) const;
+  double commit_projection(double dt, StepReport &rep);  // returns max |u|
+  void continuity_residual(double dt, double umax, StepReport &rep);
+  // the outlet's pressure increment: p_out minus the pressure extrapolated to the face
+  double outlet_delta(int d, int sgn, const std::array<int, 3> &c) const;
+  // the low face of cell (ix, iy, iz) (index c) in each component's storage
+  std::array<std::size_t, 3> low_faces(int ix, int iy, int iz, std::size_t c) const;
   int pcg(double threshold, Eigen::VectorXd &x, const Eigen::VectorXd &r0, bool &converged);
   void factorize_pressure(StepReport *rep);
   void update_outputs();

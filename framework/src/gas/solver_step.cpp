@@ -347,9 +347,18 @@ int GasSolver::Impl::pcg(double threshold, Eigen::VectorXd &x, const Eigen::Vect
 }
 
 void GasSolver::Impl::project(double dt, StepReport &rep) {
-  const bool model_a = s.model == 'A';
-  const std::size_t nc = g.n_cells();
+  const double umax_star = pressure_face_coefficients();
+  const double ddt_max = assemble_pressure(dt);
+  solve_pressure(dt, umax_star, ddt_max, rep);
+  correct_face_velocities();
+  // a non-finite field stops the run before it is stored, naming where
+  check_projected_fields(dt);
+  const double umax = commit_projection(dt, rep);
+  continuity_residual(dt, umax, rep);
+}
 
+double GasSolver::Impl::pressure_face_coefficients() {
+  const bool model_a = s.model == 'A';
   // pressure coefficient c_f = e_m / a_P per face (0 where the flux is fixed)
   double umax_star = 0;
   for (int a = 0; a < 3; ++a)
@@ -372,26 +381,29 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
         cf[f] = c;
       });
     });
+  return umax_star;
+}
 
-  // the outlet's pressure increment: p_out minus the pressure extrapolated to the face
-  auto outlet_delta = [&](int d, int sgn, const std::array<int, 3> &c) {
-    std::array<int, 3> in = c;
-    in[std::size_t(d)] -= sgn;
-    const double pc = p[g.cell(c)], pin = p[g.cell(in)];
-    return s.faces[std::size_t(2 * d + (sgn > 0 ? 1 : 0))].pressure - (pc + 0.5 * (pc - pin));
-  };
+double GasSolver::Impl::outlet_delta(int d, int sgn, const std::array<int, 3> &c) const {
+  std::array<int, 3> in = c;
+  in[std::size_t(d)] -= sgn;
+  const double pc = p[g.cell(c)], pin = p[g.cell(in)];
+  return s.faces[std::size_t(2 * d + (sgn > 0 ? 1 : 0))].pressure - (pc + 0.5 * (pc - pin));
+}
 
+std::array<std::size_t, 3> GasSolver::Impl::low_faces(int ix, int iy, int iz, std::size_t c) const {
+  const std::size_t nx = std::size_t(g.n[0]), ny = std::size_t(g.n[1]);
+  return std::array<std::size_t, 3>{std::size_t(ix) + (nx + 1) * (std::size_t(iy) + ny * std::size_t(iz)),
+                                    std::size_t(ix) + nx * (std::size_t(iy) + (ny + 1) * std::size_t(iz)), c};
+}
+
+double GasSolver::Impl::assemble_pressure(double dt) {
   PressureMatrix &M = pm;
   M.zero();
   double ddt_max = 0;
   const std::size_t nx = std::size_t(g.n[0]), ny = std::size_t(g.n[1]);
   // the stride from a cell's low face to its high face in each component's storage
   const std::size_t fst[3] = {1, nx, nx * ny};
-  // the low face of cell (ix, iy, iz) (index c) in each component's storage
-  auto low_faces = [&](int ix, int iy, int iz, std::size_t c) {
-    return std::array<std::size_t, 3>{std::size_t(ix) + (nx + 1) * (std::size_t(iy) + ny * std::size_t(iz)),
-                                      std::size_t(ix) + nx * (std::size_t(iy) + (ny + 1) * std::size_t(iz)), c};
-  };
   // factors instead of a division per face (as in the momentum assembly)
   const double inv_dt = 1.0 / dt;
   const std::array<double, 3> inv_h = g.inv_h();
@@ -428,7 +440,12 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
         M.at(ci, 0) = mcc;
         p_rhs[Eigen::Index(ci)] = rhs;
       }
+  return ddt_max;
+}
 
+void GasSolver::Impl::solve_pressure(double dt, double umax_star, double ddt_max, StepReport &rep) {
+  const PressureMatrix &M = pm;
+  const std::size_t nc = g.n_cells();
   // Relative residual with a floor: a right-hand side far below the flux scale (a steady
   // state) needs no more than that scale's accuracy.
   const double bnorm = p_rhs.norm();
@@ -479,21 +496,27 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
   const Eigen::VectorXd res = p_rhs - M.m * p_x;
   rep.iterations = iterations;
   rep.residual = res.norm() / (scale > 0 ? scale : 1.0);
-  if (!ok || !(rep.residual <= s.tolerance * 10) || !p_x.allFinite()) {
-    Eigen::Index worst = 0;
-    res.cwiseAbs().maxCoeff(&worst);
-    std::ostringstream o;
-    o << "gas: the pressure solve (" << (s.linear_solver == "cg" ? "CG, lagged Cholesky preconditioner" : "BiCGSTAB, ILUT")
-      << ") did not converge at gas step " << steps + 1 << ": " << iterations << " iterations, relative residual "
-      << rep.residual << " (solver's own " << error << ", tolerance " << s.tolerance << ", max_iterations "
-      << s.max_iterations << "); largest residual in " << where(g, cell_coords(g, std::size_t(worst)))
-      << " with eps " << eps[std::size_t(worst)] << ", eps_old " << eps_old[std::size_t(worst)] << ", k "
-      << k[std::size_t(worst)] << " kg/m^3/s; min eps " << *std::min_element(eps.begin(), eps.end())
-      << ". Check the void fraction guards, dt (" << dt << " s) and max_iterations";
-    throw SolverError(o.str());
-  }
+  if (!ok || !(rep.residual <= s.tolerance * 10) || !p_x.allFinite())
+    pressure_failure(res, iterations, error, dt, rep);
+}
 
-  // correct the face velocities
+void GasSolver::Impl::pressure_failure(const Eigen::VectorXd &res, int iterations, double error, double dt,
+                                       const StepReport &rep) const {
+  Eigen::Index worst = 0;
+  res.cwiseAbs().maxCoeff(&worst);
+  std::ostringstream o;
+  o << "gas: the pressure solve (" << (s.linear_solver == "cg" ? "CG, lagged Cholesky preconditioner" : "BiCGSTAB, ILUT")
+    << ") did not converge at gas step " << steps + 1 << ": " << iterations << " iterations, relative residual "
+    << rep.residual << " (solver's own " << error << ", tolerance " << s.tolerance << ", max_iterations "
+    << s.max_iterations << "); largest residual in " << where(g, cell_coords(g, std::size_t(worst)))
+    << " with eps " << eps[std::size_t(worst)] << ", eps_old " << eps_old[std::size_t(worst)] << ", k "
+    << k[std::size_t(worst)] << " kg/m^3/s; min eps " << *std::min_element(eps.begin(), eps.end())
+    << ". Check the void fraction guards, dt (" << dt << " s) and max_iterations";
+  throw SolverError(o.str());
+}
+
+void GasSolver::Impl::correct_face_velocities() {
+  const std::array<double, 3> inv_h = g.inv_h();
   for (int a = 0; a < 3; ++a)
     with_axis(a, [&](auto axis) {
       constexpr int A = decltype(axis)::value;
@@ -513,8 +536,10 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
         }
       });
     });
+}
 
-  // a non-finite field stops the run before it is stored, naming where
+void GasSolver::Impl::check_projected_fields(double dt) const {
+  const std::size_t nc = g.n_cells();
   for (int a = 0; a < 3; ++a) {
     const auto ua = std::size_t(a);
     const std::vector<double> &us = ustar[ua];
@@ -539,8 +564,11 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
       << eps[c] << ", k " << k[c] << " kg/m^3/s)";
     throw NonFiniteError(o.str());
   }
+}
 
-  // commit
+double GasSolver::Impl::commit_projection(double dt, StepReport &rep) {
+  const std::size_t nc = g.n_cells();
+  const std::array<double, 3> inv_h = g.inv_h();
   double umax = 0, cfl = 0;
   for (int a = 0; a < 3; ++a) {
     const auto ua = std::size_t(a);
@@ -555,10 +583,17 @@ void GasSolver::Impl::project(double dt, StepReport &rep) {
     dp[c] = p_x[Eigen::Index(c)];
   }
   rep.cfl = cfl;
+  return umax;
+}
 
-  // continuity residual of the committed field
+// The continuity residual of the committed field, relative to the flux scale umax / h.
+void GasSolver::Impl::continuity_residual(double dt, double umax, StepReport &rep) {
+  const std::size_t nx = std::size_t(g.n[0]), ny = std::size_t(g.n[1]);
+  const std::size_t fst[3] = {1, nx, nx * ny};
+  const double inv_dt = 1.0 / dt;
+  const std::array<double, 3> inv_h = g.inv_h();
   double worst = 0;
-  ci = 0;
+  std::size_t ci = 0;
   for (int iz = 0; iz < g.n[2]; ++iz)
     for (int iy = 0; iy < g.n[1]; ++iy)
       for (int ix = 0; ix < g.n[0]; ++ix, ++ci) {
