@@ -1,7 +1,7 @@
 /*
  * wetbed plugin ABI — the ONLY contract between the kernel and a plugin library.
  *
- * Rules (design.md §3):
+ * Rules (docs/architecture.md §3):
  *  - Only C crosses this boundary: plain structs, function pointers, `const char*` JSON
  *    text and `double*` spans. No C++ type, exception, logger or allocator crosses it.
  *  - A plugin library exports exactly two Boost.DLL aliases in the section "wetbed":
@@ -11,8 +11,8 @@
  *    The host checks the stamp's ABI major/minor and build fingerprint, and only then
  *    calls the entry point. Use WB_DEFINE_PLUGIN in plugin_sdk.hpp instead of writing
  *    these by hand.
- *  - Compute calls are batched: one call per stage per batch of pairs (a few thousand),
- *    never one call per pair. The per-pair body lives inside the plugin's own loop.
+ *  - Compute calls are batched: one call per stage per batch of pairs or particles (up
+ *    to 1024 today), never one call per pair. The per-pair body lives inside the plugin's own loop.
  *  - Plugins write into kernel-owned output spans; they never keep pointers into a
  *    batch after the call returns. Two threads may call the same instance at once on
  *    disjoint batches: compute must not mutate instance state.
@@ -25,8 +25,8 @@
  * states in wb_plugin_desc.model_desc_size; fields beyond it read as zero/NULL.
  *
  * History: 1.0 dry DEM. 2.0 adds model_desc_size, cohesion (bridge volume, rupture
- * distance, films), the per-particle drag stage, the gas part of the state view and
- * state save/restore for checkpoints.
+ * distance, films, bridge_range), the per-particle drag stage, the liquid, gas and force
+ * split parts of the state view and state save/restore for checkpoints.
  */
 #ifndef WETBED_PLUGIN_ABI_H
 #define WETBED_PLUGIN_ABI_H
@@ -175,7 +175,9 @@ typedef struct wb_knob {
 } wb_knob;
 
 /* ---- pair batch ---------------------------------------------------------------------
- * Structure of arrays over n active pairs. Conventions (design.md §5):
+ * Structure of arrays over n active pairs: the pairs within the interaction range of the
+ * loaded pair stages, and every pair holding a liquid bridge. Conventions (their physics:
+ * docs/closures.md §1):
  *   n = unit normal from i to j (for a wall: from the particle towards the wall)
  *   gap = surface-to-surface distance, < 0 in overlap (overlap delta = -gap)
  *   vn  = (v_i - v_j) . n, > 0 when approaching
@@ -192,11 +194,15 @@ typedef struct wb_knob {
  *   e_elastic (may be NULL): stored elastic energy of the pair, for energy diagnostics.
  * History: `hist` points at this model's slots for pair 0; pair k's slots start at
  * hist + k * hist_stride. Slots are zero for a pair that just became active, and the
- * host clears them when a pair leaves the model's interaction range.                   */
+ * host clears them when a pair leaves the interaction range of the loaded stages (a
+ * pair holding a bridge keeps them until the bridge ruptures).                         */
 typedef struct wb_pair_batch {
   size_t n;
   int is_wall;  /* 1: j indexes walls, not particles                                     */
-  double dt;    /* DEM time step (s)                                                       */
+  /* the DEM time step time.dt (s), in the run's pair pass and for shadow cohesion laws;
+   * 0 from `wetbed eval cohesion`, where a law's step-dependent update must reduce to its
+   * closed form                                                                         */
+  double dt;
   const uint32_t *i, *j;
   const double *gap;
   const double *nx, *ny, *nz;
@@ -218,7 +224,8 @@ typedef struct wb_pair_batch {
   /* ---- 2.0: liquid bridges (NULL unless the model declared WB_FIELD_BRIDGE) ----------
    * The kernel owns the bridge life cycle and the liquid: a bridge forms when a pair's
    * surfaces touch (gap <= 0) and the particles carry liquid; its volume comes from the
-   * films by the scene's split rule. bridge_volume is 0 for a pair without a bridge.
+   * films by the scene's split rule, and its force acts from the next step.
+   * bridge_volume is 0 for a pair without a bridge.
    * The cohesion model writes, for every pair with a bridge, rupture_distance: the gap
    * (m) beyond which this bridge ruptures (e.g. Lian 1993); the kernel ruptures it when
    * gap > rupture_distance and returns its liquid to the films.                       */
@@ -228,13 +235,19 @@ typedef struct wb_pair_batch {
 
 /* ---- particle batch (drag stage) ------------------------------------------------------
  * One batch of particles inside the gas. The closure returns the normalised drag
- *   f_hat = F_d / (3 pi mu d eps W)            (closures.md; W = |u_g - v_p|)
+ *   f_hat = F_d / (3 pi mu d eps W)            (docs/closures.md §4.1; W = |u_g - v_p|)
  * from which the host forms the per-particle coefficient K = 3 pi mu d eps f_hat
- * (F_d = K (u_g - v_p)) and beta = 18 mu eps phi f_hat / d^2. f_hat is finite at W = 0
- * and at eps -> 1 for every closure, which beta/phi is not. Re = rho_g eps d W / mu.  */
+ * (F_d = K (u_g - v_p); K / eps with the gas's model B), clipped by the scene's
+ * max_drag_relaxation guard, and beta = 18 mu eps phi f_hat / d^2. f_hat is finite at
+ * W = 0 and at eps -> 1 for every closure, which beta/phi is not. Re = rho_g eps d W / mu.
+ * The same batches, unchanged, go to the shadow drag closures (effects.shadow).        */
 typedef struct wb_particle_batch {
   size_t n;
-  double dt;                        /* DEM time step (s)                              */
+  /* the GAS step (s) over which the force will be held: dt_gas = fluid.every x time.dt
+   * in a run (the driving closure and the shadow closures alike); 0 from `wetbed eval
+   * drag` and from the coupling's start-up check of the interval, which evaluate one
+   * particle outside the time loop                                                      */
+  double dt;
   double gas_density, gas_viscosity; /* kg/m^3, Pa s                                  */
   const uint32_t *index;            /* particle indices                               */
   const double *diameter;           /* (m)                                            */

@@ -5,15 +5,23 @@
 // nlohmann-json copy and converts every exception into a wb_error before returning to
 // the host.
 //
-// A pair model is a class with
+// A pair model (contact, cohesion, rolling stages; pair_model<>) is a class with
 //     Model(const wb::sdk::Params&, const wb_host*);             // may throw
 //     void compute(const wb_pair_batch&) const;                   // may throw
-//   optional:
+//   optional (each is wired into the descriptor only when the class has it):
 //     double interaction_range(double r_i, double r_j) const;     // default 0
 //     double time_scale(double m_min, double r_min, double* steps_wanted) const;
-// An analysis model is a class with
+//     double bridge_range(double r_i, double r_j, double volume) const;  // cohesion:
+//                                     // the rupture distance, for the neighbour range
+// A drag closure (particle_model<>) is a class with
+//     Model(const wb::sdk::Params&, const wb_host*);
+//     void compute(wb_particle_batch&) const;      // fills f_hat for the batch
+// An analysis model (analysis_model<>) is a class with
 //     Model(const wb::sdk::Params&, const wb_host*);
 //     const char* analyze(const wb_state_view&);  // returns observables JSON or nullptr
+// Pair and analysis models with state that checkpoints must keep also have
+//     std::string save_state() const;  void load_state(const std::string&);
+//     std::string wb_state_buffer_;    // the buffer handed to the host (add_state_hooks)
 //
 //   static const wb_param kParams[] = { wb::sdk::number("k", "N/m", ...), ... };
 //   static const wb_model_desc kModels[] = {
