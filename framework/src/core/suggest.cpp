@@ -1,6 +1,5 @@
 // "Did you mean" suggestions for names (models, scene keys, parameters).
-#include <wetbed/kernel/errors.hpp>  // scene.hpp uses Issue without including it
-#include <wetbed/kernel/scene.hpp>
+#include <wetbed/kernel/errors.hpp>
 
 #include <algorithm>
 #include <cctype>

@@ -56,4 +56,8 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// "Did you mean": the closest candidate by edit distance (core/suggest.cpp), or "" when
+// nothing is close. Every "unknown name" error (models, scene keys, parameters) uses it.
+std::string did_you_mean(const std::string &word, const std::vector<std::string> &candidates);
+
 }  // namespace wetbed

@@ -200,7 +200,4 @@ nlohmann::json validate_model_params(const wb_model_desc &desc, const nlohmann::
                                      const std::string &path, std::vector<Issue> &issues,
                                      const std::vector<std::string> &host_keys = {});
 
-// Closest candidate by edit distance, or "" when nothing is close.
-std::string did_you_mean(const std::string &word, const std::vector<std::string> &candidates);
-
 }  // namespace wetbed
