@@ -25,6 +25,33 @@ function(wetbed_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 120)
 endfunction()
 
+# wetbed_add_test_plugin(<name> SOURCES ... OUTPUT_DIRECTORY <dir> [HANDMADE] [DEFINITIONS ...])
+# A test-only plugin: a MODULE library lib<name>.so in <dir>, built like wetbed_add_plugin
+# builds the real ones (hidden visibility, no undefined symbols, static dependencies kept
+# private) but NOT into the build's plugin folder, so no normal run loads it; the tests
+# name <dir>. HANDMADE: written against plugin_abi.h alone (the ABI header and Boost.DLL's
+# alias macros), not the SDK.
+function(wetbed_add_test_plugin name)
+  cmake_parse_arguments(ARG "HANDMADE" "OUTPUT_DIRECTORY" "SOURCES;DEFINITIONS" ${ARGN})
+  if(NOT ARG_SOURCES OR NOT ARG_OUTPUT_DIRECTORY)
+    message(FATAL_ERROR "wetbed_add_test_plugin(${name}): SOURCES and OUTPUT_DIRECTORY are required")
+  endif()
+  add_library(${name} MODULE ${ARG_SOURCES})
+  if(ARG_HANDMADE)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/framework/include)
+    target_link_libraries(${name} PRIVATE Boost::headers wetbed_warnings)
+  else()
+    target_link_libraries(${name} PRIVATE wetbed::sdk wetbed_warnings)
+  endif()
+  if(ARG_DEFINITIONS)
+    target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
+  endif()
+  set_target_properties(${name} PROPERTIES
+    PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
+  target_link_options(${name} PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined")
+endfunction()
+
 foreach(sub unit plugin_loading regression accuracy stability sdk study fuzz wet)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})

@@ -1,7 +1,7 @@
 # Loader tests: deliberately broken plugins give the documented error, and no crash.
 #
-# The test libraries are built here as MODULE libraries, NOT through wetbed_add_plugin,
-# so they never land in the build's plugin folder and no normal run loads them.
+# The test libraries are built with wetbed_add_test_plugin, NOT wetbed_add_plugin, so they
+# never land in the build's plugin folder and no normal run loads them.
 #   broken/  everything the loader must refuse (plus two that clash on a model name,
 #            and one valid library whose models fail at run time)
 #   good/    one minimal valid plugin
@@ -9,22 +9,17 @@ set(WB_LOADER_BROKEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
 set(WB_LOADER_GOOD_DIR ${CMAKE_CURRENT_BINARY_DIR}/good)
 set(_wb_loader_libs "")
 
-# wb_loader_test_lib(<name> SOURCE <src> DIR <out> [SDK] [DEFS <def>...])
+# wb_loader_test_lib(<name> SOURCE <src> DIR <out> [SDK] [DEFS <def>...]): a test plugin
+# (wetbed_add_test_plugin; hand-written against plugin_abi.h unless SDK), remembered in
+# _wb_loader_libs for the test's dependencies.
 function(wb_loader_test_lib name)
   cmake_parse_arguments(ARG "SDK" "SOURCE;DIR" "DEFS" ${ARGN})
-  add_library(${name} MODULE ${ARG_SOURCE})
   if(ARG_SDK)
-    target_link_libraries(${name} PRIVATE wetbed::sdk wetbed_warnings)
+    set(kind "")
   else()
-    # hand-written against plugin_abi.h: the ABI header and Boost.DLL's alias macros only
-    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/framework/include)
-    target_link_libraries(${name} PRIVATE Boost::headers wetbed_warnings)
+    set(kind HANDMADE)
   endif()
-  target_compile_definitions(${name} PRIVATE ${ARG_DEFS})
-  set_target_properties(${name} PROPERTIES
-    PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-    LIBRARY_OUTPUT_DIRECTORY ${ARG_DIR})
-  target_link_options(${name} PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined")
+  wetbed_add_test_plugin(${name} ${kind} SOURCES ${ARG_SOURCE} OUTPUT_DIRECTORY ${ARG_DIR} DEFINITIONS ${ARG_DEFS})
   set(_wb_loader_libs ${_wb_loader_libs} ${name} PARENT_SCOPE)
 endfunction()
 

@@ -4,12 +4,7 @@ file(GLOB _unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # Test-only drag closure for the coupling tests, outside the build's plugin folder (no
 # normal run loads it; the tests name the folder).
 set(WB_UNIT_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
-add_library(wbt_test_drag MODULE plugins/test_drag.cpp)
-target_link_libraries(wbt_test_drag PRIVATE wetbed::sdk wetbed_warnings)
-set_target_properties(wbt_test_drag PROPERTIES
-  PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-  LIBRARY_OUTPUT_DIRECTORY ${WB_UNIT_PLUGIN_DIR})
-target_link_options(wbt_test_drag PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined")
+wetbed_add_test_plugin(wbt_test_drag SOURCES plugins/test_drag.cpp OUTPUT_DIRECTORY ${WB_UNIT_PLUGIN_DIR})
 
 foreach(src ${_unit_tests})
   get_filename_component(name ${src} NAME_WE)

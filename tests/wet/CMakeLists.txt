@@ -1,13 +1,8 @@
 # Liquid bridges, kernel side: bridge life cycle, liquid bookkeeping, wet scenes. The
-# test-only cohesion law test_bridge (plugins/test_bridge.cpp) is built here as a MODULE
-# library outside the build's plugin folder, so no normal run loads it.
+# test-only cohesion law test_bridge (plugins/test_bridge.cpp, wetbed_add_test_plugin) is
+# built outside the build's plugin folder, so no normal run loads it.
 set(WB_WET_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
-add_library(wbt_test_bridge MODULE plugins/test_bridge.cpp)
-target_link_libraries(wbt_test_bridge PRIVATE wetbed::sdk wetbed_warnings)
-set_target_properties(wbt_test_bridge PROPERTIES
-  PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-  LIBRARY_OUTPUT_DIRECTORY ${WB_WET_PLUGIN_DIR})
-target_link_options(wbt_test_bridge PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined")
+wetbed_add_test_plugin(wbt_test_bridge SOURCES plugins/test_bridge.cpp OUTPUT_DIRECTORY ${WB_WET_PLUGIN_DIR})
 
 foreach(t test_wet_kernel)
   wetbed_add_test(${t} SOURCES ${t}.cpp LABELS unit)
