@@ -56,6 +56,17 @@ inline wetbed::PluginRegistry &registry() {
   return *reg;
 }
 
+// Names of the contact-family pair models (normal, tangential, rolling stages) that
+// libwetbed_contact.so lists, in its order: the invariant suites iterate these.
+inline std::vector<std::string> pair_models() {
+  std::vector<std::string> names;
+  for (const wetbed::LoadedModel *m : registry().models())
+    if (m->desc->stage == WB_STAGE_CONTACT_NORMAL || m->desc->stage == WB_STAGE_CONTACT_TANGENTIAL ||
+        m->desc->stage == WB_STAGE_ROLLING)
+      names.emplace_back(m->desc->name);
+  return names;
+}
+
 inline const wetbed::LoadedModel &model(const std::string &name) {
   const wetbed::LoadedModel *m = registry().find(name);
   if (!m) throw std::runtime_error("model '" + name + "' not found in libwetbed_contact.so");
@@ -152,6 +163,7 @@ class Batch {
     b.r_eff = r_eff.data();
     b.m_eff = m_eff.data();
     b.wall_friction = is_wall_ && !wall_friction.empty() ? wall_friction.data() : nullptr;
+    b.bridge_volume = bridge_volume.empty() ? nullptr : bridge_volume.data();
     b.hist = hist.data();
     b.hist_stride = slots_;
     b.fn = fn.data();
@@ -189,6 +201,7 @@ class Batch {
   std::vector<double> gap, nx, ny, nz, vn, vtx, vty, vtz, wrx, wry, wrz, rad_i, rad_j, r_eff,
       m_eff, fn, ftx, fty, ftz, tqx, tqy, tqz, e_elastic, hist;
   std::vector<double> wall_friction;  // wall batches: per-wall override (NaN = model's)
+  std::vector<double> bridge_volume;  // per pair (m^3); empty: the batch has no bridge field
 
  private:
   size_t n_, slots_;

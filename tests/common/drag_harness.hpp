@@ -1,6 +1,7 @@
-// Test helper for drag closures: loads libwetbed_drag.so through the registry and
-// evaluates a closure on a batch, as the coupling does.
+// Test helper for drag closures: loads libwetbed_drag.so through the registry, lists its
+// drag models and evaluates a closure on a batch, as the coupling does.
 //
+//   for (const auto &name : drag::models()) ...
 //   const auto &m = drag::instance("beetstra");
 //   double f = drag::f_hat(m, 0.4, 1000);
 #pragma once
@@ -18,13 +19,6 @@
 
 namespace drag {
 
-inline const std::vector<std::string> &all_models() {
-  static const std::vector<std::string> names{
-      "beetstra", "beetstra_tang2017_as_printed", "koch_hill", "gidaspow", "wen_yu",
-      "ergun",    "di_felice",                    "tenneti",   "schiller_naumann", "stokes"};
-  return names;
-}
-
 inline wetbed::PluginRegistry &registry() {
   static wetbed::PluginRegistry *reg = [] {
     auto *r = new wetbed::PluginRegistry();
@@ -37,6 +31,14 @@ inline wetbed::PluginRegistry &registry() {
     return r;
   }();
   return *reg;
+}
+
+// Every drag-stage model of libwetbed_drag.so, as the registry lists them (a new closure
+// is found here without editing any test list; the suites fail for one without fixture).
+inline std::vector<std::string> models() {
+  std::vector<std::string> names;
+  for (const wetbed::LoadedModel *m : registry().models(WB_STAGE_DRAG)) names.emplace_back(m->desc->name);
+  return names;
 }
 
 // One instance per model for the test process (closures are stateless).

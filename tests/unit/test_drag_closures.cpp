@@ -1,15 +1,22 @@
 // Drag closures of libwetbed_drag.so against their papers' formulas (written here in the
 // papers' own beta or force form and converted with f_hat = beta d^2/(18 mu eps phi) or
 // f_hat = F/(3 pi mu d eps W)), their limits (Re -> 0, eps -> 1), finiteness over a dense
-// (eps, Re) grid including Re = 0, Gidaspow's jump and Tang's as-printed Beetstra.
+// (eps, Re) grid including Re = 0, Gidaspow's jump and Tang's as-printed Beetstra. The
+// per-closure suite (EveryDragClosure) runs for every drag model the registry lists; a
+// model without an entry in kFixtures fails, named.
 #include "drag_harness.hpp"
+#include "model_fixtures.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <numbers>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -81,25 +88,135 @@ std::string where(const std::string &m, Point p) {
   return m + " at eps = " + std::to_string(p.eps) + ", Re = " + std::to_string(p.re);
 }
 
-TEST(DragClosures, MatchTheirPublishedFormulas) {
-  for (const Point p : kPoints) {
-    const double e = p.eps, r = p.re;
-    expect_rel(drag::f_hat("beetstra", e, r), beetstra_2007(e, r), 1e-12, where("beetstra", p));
-    expect_rel(drag::f_hat("beetstra_tang2017_as_printed", e, r), f_from_beta(tang_eq15_beta(e, r), e), 1e-12,
-               where("beetstra_tang2017_as_printed", p));
-    expect_rel(drag::f_hat("koch_hill", e, r), f_from_beta(koch_hill_beta(e, r), e), 1e-12, where("koch_hill", p));
-    expect_rel(drag::f_hat("ergun", e, r), f_from_beta(ergun_beta(e, r), e), 1e-12, where("ergun", p));
-    expect_rel(drag::f_hat("wen_yu", e, r), f_from_beta(wen_yu_beta(e, r), e), 1e-12, where("wen_yu", p));
-    expect_rel(drag::f_hat("gidaspow", e, r), f_from_beta(e <= 0.8 ? ergun_beta(e, r) : wen_yu_beta(e, r), e),
-               1e-12, where("gidaspow", p));
-    expect_rel(drag::f_hat("di_felice", e, r), f_from_force(di_felice_force(e, r), e, r), 1e-12,
-               where("di_felice", p));
-    expect_rel(drag::f_hat("tenneti", e, r), tenneti_2011(e, r), 1e-12, where("tenneti", p));
-    expect_rel(drag::f_hat("schiller_naumann", e, r), f_from_force(schiller_naumann_force(e, r), e, r), 1e-12,
-               where("schiller_naumann", p));
-    expect_rel(drag::f_hat("stokes", e, r), f_from_force(3 * kPi * kMu * kD * slip_of(e, r), e, r), 1e-12,
-               where("stokes", p));
+// ---- every drag model of the registry ------------------------------------------------------
+
+// What the per-closure invariants need of a model: its paper's f_hat, and its Stokes limit
+// (f_hat at Re -> 0, eps -> 1; 1 unless the closure's own form says otherwise).
+struct DragFixture {
+  double (*reference)(double eps, double re);
+  double stokes_limit = 1.0;
+};
+
+// One entry per drag closure. A new closure must add its paper's formula here: without one
+// every EveryDragClosure test of that model fails, and so does EveryRegisteredModelHasAFixture.
+const std::map<std::string, DragFixture> kFixtures{
+    {"beetstra", {beetstra_2007}},
+    {"beetstra_tang2017_as_printed", {[](double e, double r) { return f_from_beta(tang_eq15_beta(e, r), e); }}},
+    {"koch_hill", {[](double e, double r) { return f_from_beta(koch_hill_beta(e, r), e); }}},
+    {"ergun", {[](double e, double r) { return f_from_beta(ergun_beta(e, r), e); }, 0.0}},
+    {"wen_yu", {[](double e, double r) { return f_from_beta(wen_yu_beta(e, r), e); }}},
+    {"gidaspow",
+     {[](double e, double r) { return f_from_beta(e <= 0.8 ? ergun_beta(e, r) : wen_yu_beta(e, r), e); }}},
+    {"di_felice", {[](double e, double r) { return f_from_force(di_felice_force(e, r), e, r); }, 4.8 * 4.8 / 24}},
+    {"tenneti", {tenneti_2011}},
+    {"schiller_naumann", {[](double e, double r) { return f_from_force(schiller_naumann_force(e, r), e, r); }}},
+    {"stokes", {[](double e, double r) { return f_from_force(3 * kPi * kMu * kD * slip_of(e, r), e, r); }}},
+};
+
+const char *const kFixtureWhere = "kFixtures in tests/unit/test_drag_closures.cpp";
+const char *const kFixtureWhat = "the paper's f_hat(eps, Re) and the Stokes limit";
+
+class EveryDragClosure : public ::testing::TestWithParam<std::string> {
+ protected:
+  // The model's fixture; the test fails (naming the model) when it has none.
+  const DragFixture *fixture() const {
+    const DragFixture *f = wbtest::fixture_for(kFixtures, GetParam());
+    if (!f)
+      ADD_FAILURE() << wbtest::no_fixture_message("drag", GetParam(), "libwetbed_drag.so", kFixtureWhere,
+                                                  kFixtureWhat);
+    return f;
   }
+};
+
+TEST_P(EveryDragClosure, MatchesItsPublishedFormula) {
+  const DragFixture *f = fixture();
+  if (!f) return;
+  const std::string &m = GetParam();
+  for (const Point p : kPoints) expect_rel(drag::f_hat(m, p.eps, p.re), f->reference(p.eps, p.re), 1e-12, where(m, p));
+}
+
+TEST_P(EveryDragClosure, StokesLimitAtReZeroAndEpsOne) {
+  // f_hat -> 1 as Re -> 0, eps -> 1, except where the closure's own form says otherwise
+  const DragFixture *f = fixture();
+  if (!f) return;
+  const std::string &m = GetParam();
+  const double want = f->stokes_limit;
+  EXPECT_DOUBLE_EQ(drag::f_hat(m, 1.0, 0.0), want) << m;
+  // (some closures approach their limit like sqrt(Re) or phi^(1/3): small steps)
+  EXPECT_NEAR(drag::f_hat(m, 1.0, 1e-14), want, 1e-5) << m << ": Re = 0 is not the Re -> 0 limit";
+  EXPECT_NEAR(drag::f_hat(m, 1 - 1e-15, 0.0), want, 1e-5) << m << ": eps = 1 is not the eps -> 1 limit";
+}
+
+TEST_P(EveryDragClosure, ReZeroIsTheLimitOfSmallRe) {
+  const std::string &m = GetParam();
+  for (double eps : {0.3, 0.4, 0.6, 0.8, 0.81, 0.95}) {
+    const double at0 = drag::f_hat(m, eps, 0.0);
+    EXPECT_NEAR(drag::f_hat(m, eps, 1e-14), at0, 1e-6 * at0) << m << " eps = " << eps;
+  }
+}
+
+TEST_P(EveryDragClosure, FiniteAndPositiveOnADenseGridIncludingReZero) {
+  const DragFixture *f = fixture();
+  if (!f) return;
+  const std::string &m = GetParam();
+  std::vector<double> eps, re;
+  for (int i = 0; i <= 140; ++i)
+    for (int j = -1; j <= 100; ++j) {
+      eps.push_back(0.3 + 0.7 * i / 140.0);
+      // Re = 0 (W = 0), then 1e-12 .. 1e4 geometric, and the Cd switch at 1000 exactly
+      re.push_back(j < 0 ? 0.0 : j == 100 ? 1000.0 : std::pow(10.0, -12 + 16.0 * j / 99.0));
+    }
+  eps.back() = 1.0;
+  const drag::Result r = drag::run(drag::instance(m), eps, re);
+  ASSERT_EQ(r.rc, 0) << m << ": " << r.error;
+  for (std::size_t k = 0; k < eps.size(); ++k) {
+    ASSERT_TRUE(std::isfinite(r.f_hat[k])) << m << " eps = " << eps[k] << " Re = " << re[k];
+    if (f->stokes_limit == 0.0 && eps[k] == 1.0 && re[k] == 0.0) {
+      EXPECT_EQ(r.f_hat[k], 0.0) << m << " has no single-particle limit (documented)";
+      continue;
+    }
+    ASSERT_GT(r.f_hat[k], 0.0) << m << " eps = " << eps[k] << " Re = " << re[k];
+  }
+}
+
+TEST_P(EveryDragClosure, InvalidInputIsReportedWithTheParticle) {
+  const std::string &m = GetParam();
+  for (Point bad : {Point{0.0, 1}, Point{1.5, 1}, Point{std::nan(""), 1}, Point{0.5, -1}, Point{0.5, HUGE_VAL}}) {
+    const drag::Result r = drag::run(drag::instance(m), {0.5, 0.6, bad.eps}, {1, 2, bad.re});
+    EXPECT_NE(r.rc, 0) << m;
+    EXPECT_NE(r.error.find("particle 2"), std::string::npos) << m << ": " << r.error;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, EveryDragClosure,
+                         ::testing::ValuesIn(wbtest::stage_models_or_empty([] { return &drag::registry(); },
+                                                                            {WB_STAGE_DRAG})),
+                         wbtest::model_param_name);
+
+TEST(DragClosures, EveryRegisteredModelHasAFixture) {
+  // Asks the registry at run time: a closure added to the plugin after this binary was
+  // built (so not yet among the EveryDragClosure instances ctest lists) still fails here.
+  const std::vector<std::string> models = drag::models();
+  ASSERT_FALSE(models.empty()) << "libwetbed_drag.so lists no drag model";
+  for (const auto &m : wbtest::missing_fixtures(models, kFixtures))
+    ADD_FAILURE() << wbtest::no_fixture_message("drag", m, "libwetbed_drag.so", kFixtureWhere, kFixtureWhat);
+  for (const auto &m : wbtest::stale_fixtures(models, kFixtures))
+    ADD_FAILURE() << "kFixtures names '" << m << "', which libwetbed_drag.so does not list (renamed or removed?)";
+}
+
+TEST(DragClosures, AModelWithoutFixtureIsReportedByName) {
+  // The detection itself: a drag model unknown to the table is found missing and named.
+  std::vector<std::string> models = drag::models();
+  models.push_back("made_up_closure");
+  EXPECT_EQ(wbtest::fixture_for(kFixtures, "made_up_closure"), nullptr);
+  EXPECT_NE(wbtest::fixture_for(kFixtures, "beetstra"), nullptr);
+  EXPECT_EQ(wbtest::missing_fixtures(models, kFixtures), std::vector<std::string>{"made_up_closure"});
+  models.erase(std::find(models.begin(), models.end(), "stokes"));
+  EXPECT_EQ(wbtest::stale_fixtures(models, kFixtures), std::vector<std::string>{"stokes"});
+  const std::string msg =
+      wbtest::no_fixture_message("drag", "made_up_closure", "libwetbed_drag.so", kFixtureWhere, kFixtureWhat);
+  EXPECT_NE(msg.find("'made_up_closure'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("kFixtures"), std::string::npos) << msg;
 }
 
 TEST(DragClosures, TangsBeetstraWithTheOneOverEpsRestoredIsBeetstra) {
@@ -111,49 +228,6 @@ TEST(DragClosures, TangsBeetstraWithTheOneOverEpsRestoredIsBeetstra) {
                       (1 + std::pow(10, 3 * phi) * std::pow(r, 2 * e - 2.5));
     const double beta = k1 * kMu * phi * phi / (kD * kD * e) + k2 * kMu * phi * r / (kD * kD * e);
     expect_rel(drag::f_hat("beetstra", e, r), f_from_beta(beta, e), 1e-12, where("beetstra vs Tang+1/eps", p));
-  }
-}
-
-TEST(DragClosures, StokesLimitAtReZeroAndEpsOne) {
-  // f_hat -> 1 as Re -> 0, eps -> 1, except where the closure's own form says otherwise
-  const std::map<std::string, double> limit{{"di_felice", 4.8 * 4.8 / 24}, {"ergun", 0.0}};
-  for (const auto &m : drag::all_models()) {
-    const double want = limit.count(m) ? limit.at(m) : 1.0;
-    EXPECT_DOUBLE_EQ(drag::f_hat(m, 1.0, 0.0), want) << m;
-    // (some closures approach their limit like sqrt(Re) or phi^(1/3): small steps)
-    EXPECT_NEAR(drag::f_hat(m, 1.0, 1e-14), want, 1e-5) << m << ": Re = 0 is not the Re -> 0 limit";
-    EXPECT_NEAR(drag::f_hat(m, 1 - 1e-15, 0.0), want, 1e-5) << m << ": eps = 1 is not the eps -> 1 limit";
-  }
-}
-
-TEST(DragClosures, ReZeroIsTheLimitOfSmallRe) {
-  for (const auto &m : drag::all_models())
-    for (double eps : {0.3, 0.4, 0.6, 0.8, 0.81, 0.95}) {
-      const double at0 = drag::f_hat(m, eps, 0.0);
-      EXPECT_NEAR(drag::f_hat(m, eps, 1e-14), at0, 1e-6 * at0) << m << " eps = " << eps;
-    }
-}
-
-TEST(DragClosures, FiniteAndPositiveOnADenseGridIncludingReZero) {
-  std::vector<double> eps, re;
-  for (int i = 0; i <= 140; ++i)
-    for (int j = -1; j <= 100; ++j) {
-      eps.push_back(0.3 + 0.7 * i / 140.0);
-      // Re = 0 (W = 0), then 1e-12 .. 1e4 geometric, and the Cd switch at 1000 exactly
-      re.push_back(j < 0 ? 0.0 : j == 100 ? 1000.0 : std::pow(10.0, -12 + 16.0 * j / 99.0));
-    }
-  eps.back() = 1.0;
-  for (const auto &m : drag::all_models()) {
-    const drag::Result r = drag::run(drag::instance(m), eps, re);
-    ASSERT_EQ(r.rc, 0) << m << ": " << r.error;
-    for (std::size_t k = 0; k < eps.size(); ++k) {
-      ASSERT_TRUE(std::isfinite(r.f_hat[k])) << m << " eps = " << eps[k] << " Re = " << re[k];
-      if (m == "ergun" && eps[k] == 1.0 && re[k] == 0.0) {
-        EXPECT_EQ(r.f_hat[k], 0.0) << "ergun has no single-particle limit (documented)";
-        continue;
-      }
-      ASSERT_GT(r.f_hat[k], 0.0) << m << " eps = " << eps[k] << " Re = " << re[k];
-    }
   }
 }
 
@@ -206,15 +280,6 @@ TEST(DragClosures, TerminalVelocityOfTheSourceStudysParticles) {
     EXPECT_NEAR(lo, closed_form, 1e-9) << m;
     EXPECT_NEAR(lo, 13.6, 0.05) << m;
   }
-}
-
-TEST(DragClosures, InvalidInputIsReportedWithTheParticle) {
-  for (const auto &m : drag::all_models())
-    for (Point bad : {Point{0.0, 1}, Point{1.5, 1}, Point{std::nan(""), 1}, Point{0.5, -1}, Point{0.5, HUGE_VAL}}) {
-      const drag::Result r = drag::run(drag::instance(m), {0.5, 0.6, bad.eps}, {1, 2, bad.re});
-      EXPECT_NE(r.rc, 0) << m;
-      EXPECT_NE(r.error.find("particle 2"), std::string::npos) << m << ": " << r.error;
-    }
 }
 
 }  // namespace
