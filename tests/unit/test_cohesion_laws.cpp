@@ -3,14 +3,19 @@
 // Mikami/Soulie fit, Weigert & Ripperger): values at several gaps and volumes,
 // particle-particle (equal and unequal radii) and particle-wall, S = 0 and S -> 0+, just
 // below and beyond the rupture distance, monotone decrease, physical bounds, i <-> j
-// symmetry, Newton's third law, deep overlap, rupture criteria.
+// symmetry, Newton's third law, deep overlap, rupture criteria. The per-law suite
+// (Cohesion/EveryLaw) runs for every cohesion model the registry lists in
+// libwetbed_cohesion.so; a law without an entry in kFixtures fails, named.
+#include "model_fixtures.hpp"
 #include "test_cohesion_support.hpp"
 
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <string>
 
@@ -101,21 +106,86 @@ double weigert_ref(double R, double S, double V, double th) {
 }
 double lian(double V, double th) { return (1.0 + 0.5 * th) * std::cbrt(V); }
 
-// The source formula of a law for particle radii (r1, r2); r2 = 0 is a wall.
+// The source formula of each law for particle radii (r1, r2); r2 = 0 is a wall.
+double rabinovich_ref(double r1, double r2, double S, double V, double th) {
+  if (r2 == 0.0) return tang_eq9(r1, S, V, th);
+  if (r1 == r2) return tang_eq8(r1, S, V, th);
+  return rabinovich_unequal(r1, r2, S, V, th);
+}
+// R = 2 r_eff: 2 r1 r2/(r1 + r2), 2 r1 for a wall
+double derjaguin_radius(double r1, double r2) { return r2 == 0.0 ? 2.0 * r1 : 2.0 * r1 * r2 / (r1 + r2); }
+
+// The largest capillary force of a pendular bridge is the contact value 2 pi R gamma
+// (cos theta for the meniscus term) plus at most 2 pi gamma R_s for a contact-line term;
+// each law is checked against its own form of that limit over its fitted range.
+double base_limit(double r1, double r2) { return 2.0 * kPi * derjaguin_radius(r1, r2) * kGamma; }
+
+// What the per-law invariants need of a bridge law.
+struct CohesionFixture {
+  double (*reference)(double r1, double r2, double S, double V, double th);  // the source formula
+  double (*bound)(double r1, double r2, double th);                          // its physical limit
+  bool closed_form_at_contact = true;  // false for fits: no closed S = 0 value to compare with
+  double min_volume_star = 0.0;        // V/R_big^3 below the fit's range (not bounded there)
+};
+
+// One entry per bridge law. A new law must add its source formula and bound here: without
+// them every Cohesion/EveryLaw test that needs them fails for that law, and so does
+// EveryRegisteredLawHasAFixture.
+const std::map<std::string, CohesionFixture> kFixtures{
+    {"rabinovich",
+     {rabinovich_ref,
+      [](double r1, double r2, double th) {
+        return base_limit(r1, r2) * std::cos(th) + 2.0 * kPi * kGamma * std::min(r1, r2 > 0 ? r2 : r1);
+      }}},
+    {"lambert",
+     {[](double r1, double r2, double S, double V, double th) {
+        return lambert_ref(derjaguin_radius(r1, r2), S, V, th);
+      },
+      [](double r1, double r2, double th) { return base_limit(r1, r2) * std::cos(th); }}},
+    {"willett",
+     {[](double r1, double r2, double S, double V, double th) {
+        return willett_ref(derjaguin_radius(r1, r2), S, V, th);
+      },
+      [](double r1, double r2, double th) { return base_limit(r1, r2) * std::cos(th); }}},
+    {"willett_regression",
+     {[](double r1, double r2, double S, double V, double th) {
+        return willett_regression_ref(derjaguin_radius(r1, r2), S, V, th);
+      },
+      [](double r1, double r2, double) { return base_limit(r1, r2); },  // F* <= 1
+      false}},
+    {"soulie",
+     {[](double r1, double r2, double S, double V, double th) {
+        const double R = derjaguin_radius(r1, r2);
+        return r2 == 0.0 ? soulie_ref(R, R, S, V, th) : soulie_ref(r1, r2, S, V, th);
+      },
+      [](double r1, double r2, double) {
+        const double R = derjaguin_radius(r1, r2);
+        return 2.0 * kPi * kGamma * std::sqrt((r2 > 0 ? r1 : R) * (r2 > 0 ? r2 : R));
+      },
+      false, 1.5e-3}},
+    {"weigert",
+     {[](double r1, double r2, double S, double V, double th) {
+        return weigert_ref(derjaguin_radius(r1, r2), S, V, th);
+      },
+      [](double r1, double r2, double) { return 2.0 * base_limit(r1, r2); }}},
+};
+
+const char *const kFixtureWhere = "kFixtures in tests/unit/test_cohesion_laws.cpp";
+const char *const kFixtureWhat = "the source formula, the physical bound, the fit range";
+
+// The law's fixture; the calling test fails (naming the law) when it has none.
+const CohesionFixture *fixture_of(const std::string &law) {
+  const CohesionFixture *f = wbtest::fixture_for(kFixtures, law);
+  if (!f)
+    ADD_FAILURE() << wbtest::no_fixture_message("cohesion", law, "libwetbed_cohesion.so", kFixtureWhere,
+                                                kFixtureWhat);
+  return f;
+}
+
+// The source formula of a law (fails the test for a law without fixture).
 double reference(const std::string &law, double r1, double r2, double S, double V, double th) {
-  const bool wall = r2 == 0.0;
-  const double R = wall ? 2.0 * r1 : 2.0 * r1 * r2 / (r1 + r2);
-  if (law == "rabinovich") {
-    if (wall) return tang_eq9(r1, S, V, th);
-    if (r1 == r2) return tang_eq8(r1, S, V, th);
-    return rabinovich_unequal(r1, r2, S, V, th);
-  }
-  if (law == "lambert") return lambert_ref(R, S, V, th);
-  if (law == "willett") return willett_ref(R, S, V, th);
-  if (law == "willett_regression") return willett_regression_ref(R, S, V, th);
-  if (law == "soulie") return wall ? soulie_ref(R, R, S, V, th) : soulie_ref(r1, r2, S, V, th);
-  if (law == "weigert") return weigert_ref(R, S, V, th);
-  throw std::runtime_error("no reference for " + law);
+  const CohesionFixture *f = fixture_of(law);
+  return f ? f->reference(r1, r2, S, V, th) : std::numeric_limits<double>::quiet_NaN();
 }
 
 // ---- running the plugin ---------------------------------------------------------------
@@ -161,10 +231,11 @@ const Geometry kGeometries[] = {
     {"wall", kRp, 0.0}};
 const double kVolumeStars[] = {1e-3, 1e-2, 0.05};  // V / R_p^3
 
-class EveryLaw : public ::testing::TestWithParam<const char *> {};
+class EveryLaw : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryLaw, MatchesSourceFormulaAtSeveralGapsVolumesAndGeometries) {
   const std::string law = GetParam();
+  if (!fixture_of(law)) return;
   for (double th_deg : {0.0, 20.0}) {
     auto m = cohesion::make(law, params(th_deg));
     const double th = rad(th_deg);
@@ -201,6 +272,8 @@ TEST_P(EveryLaw, GapIsClampedAtMinGapForAnyOverlap) {
 TEST_P(EveryLaw, SZeroIsTheLimitFromAbove) {
   // min_gap = 0: S = 0 (and any overlap) is evaluated as the limit S -> 0+, no jump
   const std::string law = GetParam();
+  const CohesionFixture *fix = fixture_of(law);
+  if (!fix) return;
   auto m = cohesion::make(law, params(15.0, {{"min_gap", 0.0}}));
   for (const Geometry &g : kGeometries)
     for (double vs : kVolumeStars) {
@@ -211,7 +284,7 @@ TEST_P(EveryLaw, SZeroIsTheLimitFromAbove) {
       EXPECT_TRUE(std::isfinite(at0) && at0 > 0) << law << " " << g.name;
       EXPECT_DOUBLE_EQ(deep, at0);
       EXPECT_NEAR(near, at0, 2e-3 * at0) << law << " " << g.name << " V* " << vs;
-      if (law != "willett_regression" && law != "soulie") {  // fits: no closed S = 0 value
+      if (fix->closed_form_at_contact) {  // fits: no closed S = 0 value
         EXPECT_NEAR(at0, reference(law, g.r1, g.r2, 0.0, V, rad(15.0)), 1e-10 * at0)
             << law << " " << g.name;
       }
@@ -220,6 +293,7 @@ TEST_P(EveryLaw, SZeroIsTheLimitFromAbove) {
 
 TEST_P(EveryLaw, ZeroBeyondRuptureAndRuptureDistanceWritten) {
   const std::string law = GetParam();
+  if (!fixture_of(law)) return;
   for (const char *rule : {"lian", "willett"}) {
     auto m = cohesion::make(law, params(25.0, {{"rupture", rule}}));
     const double th = rad(25.0);
@@ -283,29 +357,21 @@ TEST_P(EveryLaw, DecreasesMonotonicallyWithGap) {
 }
 
 TEST_P(EveryLaw, BoundedByThePhysicalLimit) {
-  // The largest capillary force of a pendular bridge is the contact value 2 pi R gamma
-  // (cos theta for the meniscus term) plus at most 2 pi gamma R_s for a contact-line
-  // term; each law is checked against its own form of that limit over its fitted range.
+  // Each law against its own form of the physical limit (kFixtures' bound, see base_limit)
+  // over its fitted range.
   const std::string law = GetParam();
+  const CohesionFixture *fix = fixture_of(law);
+  if (!fix) return;
   for (double th_deg : {0.0, 20.0, 40.0}) {
     const double th = rad(th_deg);
     auto m = cohesion::make(law, params(th_deg, {{"min_gap", 0.0}}));
     for (const Geometry &g : kGeometries) {
-      const double R = g.r2 > 0 ? 2.0 * g.r1 * g.r2 / (g.r1 + g.r2) : 2.0 * g.r1;
-      const double base = 2.0 * kPi * R * kGamma;
-      double bound = base;  // willett_regression: F* <= 1
-      if (law == "willett" || law == "lambert") bound = base * std::cos(th);
-      if (law == "rabinovich")
-        bound = base * std::cos(th) + 2.0 * kPi * kGamma * std::min(g.r1, g.r2 > 0 ? g.r2 : g.r1);
-      if (law == "weigert") bound = 2.0 * base;
-      if (law == "soulie") {
-        const double r1 = g.r2 > 0 ? g.r1 : R, r2 = g.r2 > 0 ? g.r2 : R;
-        bound = 2.0 * kPi * kGamma * std::sqrt(r1 * r2);
-      }
+      const double R = derjaguin_radius(g.r1, g.r2);
+      const double bound = fix->bound(g.r1, g.r2, th);
       for (double vs : {1e-3, 3e-3, 1e-2, 0.03, 0.1})
         for (double gap : {0.0, 1e-6, 1e-4}) {
           const double big = std::max(g.r1, g.r2 > 0 ? g.r2 : R);
-          if (law == "soulie" && vs * std::pow(kRp / big, 3) < 1.5e-3) continue;  // fit range
+          if (vs * std::pow(kRp / big, 3) < fix->min_volume_star) continue;  // fit range
           const double f = capillary(*m, g.r1, g.r2, gap, vs * kRp * kRp * kRp);
           EXPECT_LE(f, bound * (1 + 1e-14))  // round-off of the contact value
               << law << " " << g.name << " theta " << th_deg << " V* " << vs;
@@ -397,8 +463,42 @@ TEST_P(EveryLaw, ChunksWhereEveryPairActsAgreeBitwiseWithCompactedOnes) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Cohesion, EveryLaw, ::testing::ValuesIn(cohesion::kLaws),
-                         [](const auto &p) { return std::string(p.param); });
+INSTANTIATE_TEST_SUITE_P(Cohesion, EveryLaw,
+                         ::testing::ValuesIn(wbtest::stage_models_or_empty([] { return &cohesion::registry(); },
+                                                                            {WB_STAGE_COHESION})),
+                         wbtest::model_param_name);
+
+TEST(Cohesion, EveryRegisteredLawHasAFixture) {
+  // Asks the registry at run time: a law added to the plugin after this binary was built
+  // (so not yet among the EveryLaw instances ctest lists) still fails here.
+  const std::vector<std::string> laws = cohesion::laws();
+  ASSERT_FALSE(laws.empty()) << "libwetbed_cohesion.so lists no cohesion law";
+  for (const auto &m : wbtest::missing_fixtures(laws, kFixtures))
+    ADD_FAILURE() << wbtest::no_fixture_message("cohesion", m, "libwetbed_cohesion.so", kFixtureWhere,
+                                                kFixtureWhat);
+  for (const auto &m : wbtest::stale_fixtures(laws, kFixtures))
+    ADD_FAILURE() << "kFixtures names '" << m << "', which libwetbed_cohesion.so does not list (renamed or removed?)";
+}
+
+TEST(Cohesion, ALawWithoutFixtureIsReportedByName) {
+  // The detection itself: a law unknown to the table is found missing, and looking up its
+  // source formula fails the test that asks, naming the law.
+  std::vector<std::string> laws = cohesion::laws();
+  laws.push_back("made_up_law");
+  EXPECT_EQ(wbtest::fixture_for(kFixtures, "made_up_law"), nullptr);
+  EXPECT_EQ(wbtest::missing_fixtures(laws, kFixtures), std::vector<std::string>{"made_up_law"});
+  ::testing::TestPartResultArray failures;
+  {
+    ::testing::ScopedFakeTestPartResultReporter catcher(
+        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+    EXPECT_TRUE(std::isnan(reference("made_up_law", kRp, kRp, 1e-5, 1e-11, 0.0)));
+  }
+  ASSERT_EQ(failures.size(), 1);
+  EXPECT_TRUE(failures.GetTestPartResult(0).failed());
+  EXPECT_NE(std::string(failures.GetTestPartResult(0).message()).find("cohesion model 'made_up_law'"),
+            std::string::npos)
+      << failures.GetTestPartResult(0).message();
+}
 
 // ---- law-specific checks ----------------------------------------------------------------
 

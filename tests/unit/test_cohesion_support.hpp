@@ -1,5 +1,6 @@
 // Test helper for the liquid-bridge laws of libwetbed_cohesion.so: loads the library once,
-// creates models with defaults filled, and runs one wb_pair_batch with the bridge fields.
+// lists its cohesion models, creates models with defaults filled, and runs one
+// wb_pair_batch with the bridge fields.
 #pragma once
 
 #include "contact_harness.hpp"
@@ -16,12 +17,17 @@
 
 namespace cohesion {
 
-inline constexpr const char *kLaws[] = {"rabinovich", "willett", "willett_regression",
-                                        "lambert",    "soulie",  "weigert"};
-
 inline wetbed::PluginRegistry &registry() {
   static wetbed::PluginRegistry *reg = contact::load_test_library("libwetbed_cohesion.so");
   return *reg;
+}
+
+// Every cohesion-stage model of libwetbed_cohesion.so, as the registry lists them (a new
+// bridge law is found here without editing any test list).
+inline std::vector<std::string> laws() {
+  std::vector<std::string> names;
+  for (const wetbed::LoadedModel *m : registry().models(WB_STAGE_COHESION)) names.emplace_back(m->desc->name);
+  return names;
 }
 
 inline std::unique_ptr<wetbed::ModelInstance> make(const std::string &name,
