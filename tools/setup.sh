@@ -2,7 +2,8 @@
 # tools/setup.sh -- from a fresh clone on Debian 12 to a built wetbed in one command.
 #
 #   bash tools/setup.sh demo   packages, Release build in build/, then the demo scene
-#   bash tools/setup.sh test   packages, Release build in build/, then the default tests
+#   bash tools/setup.sh test   packages, the format check (tools/check_format.sh), Release
+#                              build in build/, then the default tests
 #                              (ctest -LE "accuracy|long"), then the asan-ubsan build in
 #                              build-asan/ and the suite under AddressSanitizer + UBSan
 #                              (WETBED_SANITIZE_TESTS=0 skips that stage); exits non-zero
@@ -206,6 +207,10 @@ main() {
     *) usage ;;
   esac
   ensure_packages
+  if [[ "$1" == test ]]; then
+    say "checking the C/C++ formatting against .clang-format (tools/check_format.sh)"
+    bash "$ROOT/tools/check_format.sh" || die "unformatted files (listed above): bash tools/check_format.sh --fix formats them"
+  fi
   build
   if [[ "$1" == demo ]]; then
     run_demo

@@ -1,6 +1,6 @@
 // Accuracy of the DEM step: restitution and collision-time errors of a binary linear
 // spring-dashpot collision (configs/verify/normal_collision.json, no tensile clip)
-// against closed forms (closures.md) for dt = t_c/10 ... t_c/400, with the wall time
+// against closed forms (docs/closures.md) for dt = t_c/10 ... t_c/400, with the wall time
 // each run took: what accuracy costs in time. Label `accuracy` (not in the default run).
 //
 // The contact starts half-way through a step in every run (initial gap = (N + 1/2) dt v):

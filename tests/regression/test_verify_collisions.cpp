@@ -1,4 +1,4 @@
-// Verify scenes through the real CLI against closed forms (closures.md): binary and
+// Verify scenes through the real CLI against closed forms (docs/closures.md): binary and
 // wall collisions with the linear spring-dashpot (restitution, collision time, the tensile
 // clip), Hertz elastic impact (peak overlap, duration), energy and momentum conservation.
 //

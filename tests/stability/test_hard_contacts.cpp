@@ -71,7 +71,7 @@ Outcome run(const json &j) {
 }
 
 // Placed overlapping by 20 % of d and approaching at 5 m/s with k = 1000 N/m (the spout
-// case of closures.md): the pair must separate, and no speed may exceed what the initial
+// case of docs/closures.md): the pair must separate, and no speed may exceed what the initial
 // energy (kinetic + k delta0^2 / 2) allows: m v^2 / 2 <= E0 for each particle.
 TEST(HardContacts, DeepOverlapAtFiveMetresPerSecondSeparatesWithBoundedSpeeds) {
   const double k = 1000, v = 5, delta0 = 0.2 * kD, m_eff = kMass / 2;

@@ -267,7 +267,7 @@ TEST(DragClosures, KochHillBranchesMeetWithinOnePercentAtPhiPointFour) {
 }
 
 TEST(DragClosures, TerminalVelocityOfTheSourceStudysParticles) {
-  // closures.md: d = 3 mm, rho_p = 2505 in air fall at about 13.6 m/s (Cd = 0.44 regime).
+  // docs/closures.md: d = 3 mm, rho_p = 2505 in air fall at about 13.6 m/s (Cd = 0.44 regime).
   // Solve F_d(W) = (rho_p - rho_g) V g with each single-particle limit (eps = 1).
   const double rho_p = 2505, g = 9.81, weight = (rho_p - kRho) * kPi * kD * kD * kD / 6 * g;
   for (const std::string m : {"schiller_naumann", "wen_yu", "gidaspow"}) {
