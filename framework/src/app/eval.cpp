@@ -1,5 +1,6 @@
-// `wetbed eval`: argument parsing, sweeps, model creation and JSON/CSV printing shared by
-// every evaluator kind (eval_drag.cpp, eval_cohesion.cpp, ...).
+// `wetbed eval`: argument parsing, sweeps, the sorting of the keys into inputs and model
+// parameters, model creation and JSON/CSV printing shared by every evaluator kind
+// (eval_drag.cpp, eval_cohesion.cpp, ...).
 #include "app/eval.hpp"
 
 #include "scene/scene_check.hpp"
@@ -12,7 +13,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <set>
+#include <string>
+#include <vector>
 
 namespace wetbed {
 
@@ -149,6 +154,203 @@ void log_to_spdlog(void *, int level, const char *message) {
               "{}", message);
 }
 
+
+// The evaluator of args.kind, or InputError naming the kinds of this build.
+std::unique_ptr<Evaluator> make_evaluator(const std::string &kind) {
+  auto &kinds = evaluator_registry();
+  const auto kind_it = kinds.find(kind);
+  if (kind_it == kinds.end()) {
+    std::vector<std::string> names;
+    for (const auto &[name, make] : kinds) names.push_back(name);
+    throw InputError("eval kind '" + kind + "' is not available in this build" + detail::suggestion(kind, names) +
+                     "; available: " + detail::join(names));
+  }
+  return kind_it->second();
+}
+
+// The keys of one eval sorted into the point the evaluator sees and the model's own
+// parameters: the fixed values (defaults, then --set) and the swept ones.
+struct EvalGrid {
+  EvalPoint fixed;                               // the evaluator's inputs: defaults overridden by --set
+  json fixed_params = json::object();            // the model's parameters given by --set
+  std::vector<std::vector<double>> sweep_values;  // per --sweep, in order
+  std::vector<std::string> swept_params;         // swept model parameters: columns the outputs do not hold
+};
+
+// Sorts the --set and --sweep keys into an EvalGrid, checking each against the
+// evaluator's inputs and the model's schema; InputError with every issue.
+class KeySorter {
+ public:
+  KeySorter(const EvalArgs &args, const wb_model_desc &desc, const std::vector<EvalInput> &inputs)
+      : args_(args), desc_(desc), inputs_(inputs) {
+    for (const auto &in : inputs_) input_names_.push_back(in.name);
+    for (std::size_t k = 0; k < desc_.n_params; ++k) param_names_.emplace_back(desc_.params[k].name);
+  }
+
+  const EvalInput *find_input(const std::string &key) const {
+    for (const auto &in : inputs_)
+      if (in.name == key) return &in;
+    return nullptr;
+  }
+  bool is_param(const std::string &key) const {
+    return std::find(param_names_.begin(), param_names_.end(), key) != param_names_.end();
+  }
+  const wb_model_desc &desc() const { return desc_; }
+
+  EvalGrid sort() {
+    EvalGrid g;
+    for (const auto &in : inputs_)
+      if (in.default_value) g.fixed[in.name] = *in.default_value;
+    read_sets(g);
+    read_sweeps(g);
+    for (const auto &in : inputs_) {
+      const bool swept = std::any_of(args_.sweeps.begin(), args_.sweeps.end(),
+                                     [&](const EvalSweep &s) { return s.key == in.name; });
+      if (in.required && !g.fixed.count(in.name) && !swept)
+        issues_.push_back({in.name, "", "missing input '" + in.name + "' (" + in.doc + "): give --set " + in.name +
+                                            "=VALUE or --sweep " + in.name + "=START:STOP:N"});
+    }
+    // the model's parameters as given at the fixed values (the sweep's are checked per point)
+    validate_model_params(desc_, g.fixed_params, "", issues_, g.swept_params);
+    if (!issues_.empty()) throw InputError(issues_);
+    return g;
+  }
+
+ private:
+  void read_sets(EvalGrid &g) {
+    for (const auto &[key, value] : args_.sets) {
+      if (!classify(key, "--set")) continue;
+      if (const EvalInput *in = find_input(key)) {
+        // a switch input (cohesion's wall) may be given as true/false: 1/0
+        const json number = value.is_boolean() ? json(value.get<bool>() ? 1.0 : 0.0) : value;
+        if (!number.is_number() || !std::isfinite(number.get<double>())) {
+          issues_.push_back({key, value.dump(), "expected a number"});
+          continue;
+        }
+        check_input_value(*in, number.get<double>(), "");
+        g.fixed[key] = number.get<double>();
+      } else {
+        g.fixed_params[key] = value;
+      }
+    }
+  }
+
+  void read_sweeps(EvalGrid &g) {
+    for (const auto &s : args_.sweeps) {
+      g.sweep_values.push_back(s.values());
+      if (!classify(s.key, "--sweep")) continue;
+      if (const EvalInput *in = find_input(s.key)) {
+        check_input_value(*in, s.start, "--sweep start: ");
+        check_input_value(*in, s.stop, "--sweep stop: ");
+      }
+    }
+    for (const auto &s : args_.sweeps)
+      if (is_param(s.key)) g.swept_params.push_back(s.key);
+  }
+
+  // True when `key` is an input or a parameter given for the first time.
+  bool classify(const std::string &key, const std::string &how) {
+    if (!seen_.insert(key).second) {
+      issues_.push_back({key, "", how + ": '" + key + "' is given more than once"});
+      return false;
+    }
+    if (find_input(key) || is_param(key)) return true;
+    std::vector<std::string> all = input_names_;
+    all.insert(all.end(), param_names_.begin(), param_names_.end());
+    issues_.push_back({key, "",
+                       "unknown key '" + key + "' for eval " + args_.kind + " " + args_.model +
+                           detail::suggestion(key, all) + "; inputs: " + detail::join(input_names_) +
+                           "; parameters of " + args_.model + ": " +
+                           (param_names_.empty() ? std::string("none") : detail::join(param_names_))});
+    return false;
+  }
+
+  void check_input_value(const EvalInput &in, double v, const std::string &how) {
+    const Bound b = input_bound(in);
+    if (!b.contains(v))
+      issues_.push_back({in.name, format_number(v),
+                         how + in.name + " " + b.describe() + (in.unit.empty() || in.unit == "1" ? "" : " " + in.unit) +
+                             (in.doc.empty() ? "" : " (" + in.doc + ")")});
+  }
+
+  const EvalArgs &args_;
+  const wb_model_desc &desc_;
+  const std::vector<EvalInput> &inputs_;
+  std::vector<std::string> input_names_, param_names_;
+  std::vector<Issue> issues_;
+  std::set<std::string> seen_;
+};
+
+// One model instance per distinct parameter set (a swept parameter re-creates the model).
+class InstanceCache {
+ public:
+  explicit InstanceCache(const LoadedModel &lm) : lm_(lm) {
+    host_.log = &log_to_spdlog;
+    host_.output_dir = "";
+  }
+  const ModelInstance &get(const json &given) {
+    const std::string key = given.dump();
+    auto it = instances_.find(key);
+    if (it != instances_.end()) return *it->second;
+    std::vector<Issue> param_issues;
+    const json resolved = validate_model_params(*lm_.desc, given, "", param_issues);
+    if (!param_issues.empty()) throw InputError(param_issues);
+    auto inst = std::make_unique<ModelInstance>(lm_, resolved, &host_);
+    return *instances_.emplace(key, std::move(inst)).first->second;
+  }
+
+ private:
+  const LoadedModel &lm_;
+  wb_host host_{};  // outlives the instances, which keep a pointer to it
+  std::map<std::string, std::unique_ptr<ModelInstance>> instances_;  // by parameter JSON
+};
+
+// Every point of the grid (one point without sweeps), as CSV rows or one JSON object.
+void print_grid(const EvalArgs &args, const Evaluator &ev, const KeySorter &keys, const EvalGrid &g,
+                InstanceCache &models, std::ostream &out) {
+  const std::vector<EvalOutput> outputs = ev.outputs();
+  const bool table = args.csv || !args.sweeps.empty();
+  if (table) {
+    std::string header;
+    for (const auto &p : g.swept_params) header += p + " [" + param_unit(keys.desc(), p) + "],";
+    for (const auto &o : outputs) header += o.name + " [" + o.unit + "],";
+    header.back() = '\n';
+    out << header;
+  }
+  std::vector<std::size_t> idx(args.sweeps.size(), 0);
+  while (true) {
+    EvalPoint point = g.fixed;
+    json params = g.fixed_params;
+    for (std::size_t k = 0; k < args.sweeps.size(); ++k) {
+      const double v = g.sweep_values[k][idx[k]];
+      if (keys.find_input(args.sweeps[k].key)) point[args.sweeps[k].key] = v;
+      else params[args.sweeps[k].key] = v;
+    }
+    const ModelInstance &inst = models.get(params);
+    const std::vector<double> values = ev.evaluate(inst, point);
+    if (values.size() != outputs.size())
+      throw PluginError("eval " + args.kind + ": the evaluator returned " + std::to_string(values.size()) +
+                        " values for " + std::to_string(outputs.size()) + " outputs");
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (!std::isfinite(values[k]))
+        throw PluginError(inst.label() + " gave " + outputs[k].name + " = " + format_number(values[k]) + " at " +
+                          point_text(point, params));
+    if (table) {
+      std::string row;
+      for (const auto &p : g.swept_params) row += format_number(params[p].get<double>()) + ",";
+      for (double v : values) row += format_number(v) + ",";
+      row.back() = '\n';
+      out << row;
+    } else {
+      nlohmann::ordered_json j;  // in the order of the outputs
+      j["model"] = inst.label();
+      for (std::size_t k = 0; k < values.size(); ++k) j[outputs[k].name] = values[k];
+      out << j.dump(2) << "\n";
+    }
+    if (!next_grid_point(idx, g.sweep_values)) break;
+  }
+}
+
 }  // namespace
 
 EvalArgs parse_eval_args(const std::vector<std::string> &words) {
@@ -185,167 +387,18 @@ EvalArgs parse_eval_args(const std::vector<std::string> &words) {
 }
 
 int run_eval(const EvalArgs &args, std::ostream &out) {
-  auto &kinds = evaluator_registry();
-  const auto kind_it = kinds.find(args.kind);
-  if (kind_it == kinds.end()) {
-    std::vector<std::string> names;
-    for (const auto &[name, make] : kinds) names.push_back(name);
-    throw InputError("eval kind '" + args.kind + "' is not available in this build" +
-                     detail::suggestion(args.kind, names) + "; available: " + detail::join(names));
-  }
-  const std::unique_ptr<Evaluator> ev = kind_it->second();
-
+  const std::unique_ptr<Evaluator> ev = make_evaluator(args.kind);
   PluginRegistry reg;
   std::vector<std::string> dirs = args.plugin_paths;
   for (auto &d : PluginRegistry::default_search_paths()) dirs.push_back(d);
   reg.load_directories(dirs);
   const LoadedModel *lm = reg.find(args.model);
-  if (!lm || lm->desc->stage != ev->stage())
-    throw InputError(reg.unknown_model_message(args.model, ev->stage()));
-  const wb_model_desc &desc = *lm->desc;
-
-  // ---- which key is what ---------------------------------------------------------------
+  if (!lm || lm->desc->stage != ev->stage()) throw InputError(reg.unknown_model_message(args.model, ev->stage()));
   const std::vector<EvalInput> inputs = ev->inputs();
-  std::vector<std::string> input_names, param_names;
-  for (const auto &in : inputs) input_names.push_back(in.name);
-  for (std::size_t k = 0; k < desc.n_params; ++k) param_names.emplace_back(desc.params[k].name);
-  auto find_input = [&](const std::string &key) -> const EvalInput * {
-    for (const auto &in : inputs)
-      if (in.name == key) return &in;
-    return nullptr;
-  };
-  auto is_param = [&](const std::string &key) {
-    return std::find(param_names.begin(), param_names.end(), key) != param_names.end();
-  };
-
-  std::vector<Issue> issues;
-  std::set<std::string> seen;
-  auto classify = [&](const std::string &key, const std::string &how) {
-    if (!seen.insert(key).second) {
-      issues.push_back({key, "", how + ": '" + key + "' is given more than once"});
-      return false;
-    }
-    if (find_input(key) || is_param(key)) return true;
-    std::vector<std::string> all = input_names;
-    all.insert(all.end(), param_names.begin(), param_names.end());
-    issues.push_back({key, "",
-                      "unknown key '" + key + "' for eval " + args.kind + " " + args.model +
-                          detail::suggestion(key, all) + "; inputs: " + detail::join(input_names) +
-                          "; parameters of " + args.model + ": " +
-                          (param_names.empty() ? std::string("none") : detail::join(param_names))});
-    return false;
-  };
-  auto check_input_value = [&](const EvalInput &in, double v, const std::string &how) {
-    const Bound b = input_bound(in);
-    if (!b.contains(v))
-      issues.push_back({in.name, format_number(v),
-                        how + in.name + " " + b.describe() + (in.unit.empty() || in.unit == "1" ? "" : " " + in.unit) +
-                            (in.doc.empty() ? "" : " (" + in.doc + ")")});
-  };
-
-  EvalPoint fixed;  // defaults overridden by --set
-  for (const auto &in : inputs)
-    if (in.default_value) fixed[in.name] = *in.default_value;
-  json fixed_params = json::object();
-  for (const auto &[key, value] : args.sets) {
-    if (!classify(key, "--set")) continue;
-    if (const EvalInput *in = find_input(key)) {
-      // a switch input (cohesion's wall) may be given as true/false: 1/0
-      const json number = value.is_boolean() ? json(value.get<bool>() ? 1.0 : 0.0) : value;
-      if (!number.is_number() || !std::isfinite(number.get<double>())) {
-        issues.push_back({key, value.dump(), "expected a number"});
-        continue;
-      }
-      check_input_value(*in, number.get<double>(), "");
-      fixed[key] = number.get<double>();
-    } else {
-      fixed_params[key] = value;
-    }
-  }
-  std::vector<std::vector<double>> sweep_values;
-  for (const auto &s : args.sweeps) {
-    sweep_values.push_back(s.values());
-    if (!classify(s.key, "--sweep")) continue;
-    if (const EvalInput *in = find_input(s.key)) {
-      check_input_value(*in, s.start, "--sweep start: ");
-      check_input_value(*in, s.stop, "--sweep stop: ");
-    }
-  }
-  for (const auto &in : inputs) {
-    const bool swept = std::any_of(args.sweeps.begin(), args.sweeps.end(),
-                                   [&](const EvalSweep &s) { return s.key == in.name; });
-    if (in.required && !fixed.count(in.name) && !swept)
-      issues.push_back({in.name, "", "missing input '" + in.name + "' (" + in.doc + "): give --set " +
-                                         in.name + "=VALUE or --sweep " + in.name + "=START:STOP:N"});
-  }
-  // the model's parameters as given at the fixed values (the sweep's are checked per point)
-  std::vector<std::string> host_keys;
-  for (const auto &s : args.sweeps)
-    if (is_param(s.key)) host_keys.push_back(s.key);
-  validate_model_params(desc, fixed_params, "", issues, host_keys);
-  if (!issues.empty()) throw InputError(issues);
-
-  // ---- the grid ----------------------------------------------------------------------
-  const std::vector<EvalOutput> outputs = ev->outputs();
-  std::vector<std::string> swept_params;  // columns the outputs do not already hold
-  for (const auto &s : args.sweeps)
-    if (is_param(s.key)) swept_params.push_back(s.key);
-
-  wb_host host{};
-  host.log = &log_to_spdlog;
-  host.output_dir = "";
-  std::map<std::string, std::unique_ptr<ModelInstance>> instances;  // by parameter JSON
-  auto instance_for = [&](const json &given) -> const ModelInstance & {
-    const std::string key = given.dump();
-    auto it = instances.find(key);
-    if (it != instances.end()) return *it->second;
-    std::vector<Issue> param_issues;
-    const json resolved = validate_model_params(desc, given, "", param_issues);
-    if (!param_issues.empty()) throw InputError(param_issues);
-    auto inst = std::make_unique<ModelInstance>(*lm, resolved, &host);
-    return *instances.emplace(key, std::move(inst)).first->second;
-  };
-
-  const bool table = args.csv || !args.sweeps.empty();
-  if (table) {
-    std::string header;
-    for (const auto &p : swept_params) header += p + " [" + param_unit(desc, p) + "],";
-    for (const auto &o : outputs) header += o.name + " [" + o.unit + "],";
-    header.back() = '\n';
-    out << header;
-  }
-  std::vector<std::size_t> idx(args.sweeps.size(), 0);
-  while (true) {
-    EvalPoint point = fixed;
-    json params = fixed_params;
-    for (std::size_t k = 0; k < args.sweeps.size(); ++k) {
-      const double v = sweep_values[k][idx[k]];
-      if (find_input(args.sweeps[k].key)) point[args.sweeps[k].key] = v;
-      else params[args.sweeps[k].key] = v;
-    }
-    const ModelInstance &inst = instance_for(params);
-    const std::vector<double> values = ev->evaluate(inst, point);
-    if (values.size() != outputs.size())
-      throw PluginError("eval " + args.kind + ": the evaluator returned " + std::to_string(values.size()) +
-                        " values for " + std::to_string(outputs.size()) + " outputs");
-    for (std::size_t k = 0; k < values.size(); ++k)
-      if (!std::isfinite(values[k]))
-        throw PluginError(inst.label() + " gave " + outputs[k].name + " = " + format_number(values[k]) +
-                          " at " + point_text(point, params));
-    if (table) {
-      std::string row;
-      for (const auto &p : swept_params) row += format_number(params[p].get<double>()) + ",";
-      for (double v : values) row += format_number(v) + ",";
-      row.back() = '\n';
-      out << row;
-    } else {
-      nlohmann::ordered_json j;  // in the order of the outputs
-      j["model"] = inst.label();
-      for (std::size_t k = 0; k < values.size(); ++k) j[outputs[k].name] = values[k];
-      out << j.dump(2) << "\n";
-    }
-    if (!next_grid_point(idx, sweep_values)) break;
-  }
+  KeySorter keys(args, *lm->desc, inputs);
+  const EvalGrid grid = keys.sort();
+  InstanceCache models(*lm);
+  print_grid(args, *ev, keys, grid, models, out);
   return kExitOk;
 }
 
