@@ -1,16 +1,20 @@
+// The `wetbed` command line: the options, the usage text, the sub-commands (run, check,
+// plugins, describe, study; eval parses its own words) and the translation of every
+// error into a message and an exit code.
+#include "app/cli.hpp"
+
 #include "app/eval.hpp"
+#include "app/resume.hpp"
+#include "app/run.hpp"
+#include "app/study.hpp"
 
 #include <wetbed/kernel/checkpoint.hpp>
-#include "app/cli.hpp"
 #include <wetbed/kernel/errors.hpp>
 #include <wetbed/kernel/output.hpp>
 #include <wetbed/kernel/registry.hpp>
 #include <wetbed/kernel/scene.hpp>
 #include <wetbed/kernel/simulation.hpp>
 
-#include "app/study.hpp"
-
-#include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -20,7 +24,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -219,60 +222,6 @@ std::string default_out_dir(const std::string &scene) {
   return (std::filesystem::path("out") / std::filesystem::path(scene).stem()).string();
 }
 
-// The run itself, fresh or resumed (`resume` non-null): log into the folder, simulate,
-// and publish summary.json only when the run completed.
-int execute(const Scene &scene, OutputDir &out, RunOptions opt, const std::string &scene_file,
-            const ckpt::Loaded *resume) {
-  // one logger for the process, also into the run folder (appended to when resuming)
-  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(
-      (std::filesystem::path(out.path()) / "wetbed.log").string(), resume == nullptr);
-  file_sink->set_level(spdlog::level::debug);
-  spdlog::default_logger()->sinks().push_back(file_sink);
-  nlohmann::json meta;
-  if (resume) {
-    for (const auto &s : resume->skipped) spdlog::warn("skipping checkpoint {}; falling back to an older one", s);
-    meta = nlohmann::json::parse(resume->sections.at("meta"));
-    spdlog::info("wetbed {} resumes {} from {} (t = {} s, step {})", WETBED_VERSION, out.path(), resume->path,
-                 meta.at("time").get<double>(), meta.at("step").get<std::uint64_t>());
-    if (opt.threads == 0) opt.threads = meta.at("threads").get<int>();
-  } else {
-    spdlog::info("wetbed {} run {} -> {}", WETBED_VERSION, scene_file, out.path());
-    out.write("resolved.json", scene.resolved.dump(2) + "\n");
-  }
-  nlohmann::json summary;
-  try {
-    if (resume) {
-      std::map<std::string, std::uint64_t> lengths;
-      for (const auto &[name, n] : meta.at("outputs").items()) lengths[name] = n.get<std::uint64_t>();
-      out.resume_growing(lengths);
-    }
-    Simulation sim(scene, &out, opt);
-    if (resume) sim.load_state(resume->sections);
-    spdlog::info("{} particles, {} steps of {} s, {} thread(s)", sim.particles().size(),
-                 static_cast<long long>(std::llround(scene.end / scene.dt)), scene.dt, sim.threads());
-    summary = sim.run();
-  } catch (const std::exception &e) {
-    // publish what the diagnostics wrote so far, but no summary.json: the run is not complete
-    nlohmann::json fail{{"status", "failed"}, {"error", e.what()}};
-    try {
-      out.write("failure.json", fail.dump(2) + "\n");
-      out.finalize();
-    } catch (...) {
-    }
-    throw;
-  }
-  summary["scene"] = scene_file;
-  if (resume) summary["resumed_from"] = resume->path;
-  summary["wetbed_version"] = WETBED_VERSION;
-  summary["models"] = scene.resolved.value("models", nlohmann::json::array());
-  out.write("summary.json", summary.dump(2) + "\n");
-  out.finalize();
-  spdlog::info("{} steps, {:.3g} s wall, {:.3g} particle-steps/s", summary["steps"].get<long long>(),
-               summary["wall_seconds"].get<double>(), summary["particle_steps_per_second"].get<double>());
-  std::printf("outputs: %s\n", std::filesystem::absolute(out.path()).string().c_str());
-  return kExitOk;
-}
-
 int cmd_study(const Args &a) {
   if (a.positional.size() != 1) throw InputError("usage: wetbed study STUDY [--out DIR] [--jobs N] [--set PATH=VALUE ...]");
   StudyOptions opt;
@@ -288,27 +237,13 @@ int cmd_study(const Args &a) {
   return run_study(a.positional[0], opt);
 }
 
-int cmd_resume(const Args &a) {
-  if (!a.positional.empty() || !a.sets.empty() || !a.out.empty() || a.overwrite)
-    throw InputError("--resume DIR continues the run in DIR with the scene of its checkpoint: give no SCENE, "
-                     "--set, --out or --overwrite");
-  ckpt::Loaded loaded;
-  try {
-    loaded = ckpt::load_newest(a.resume);
-  } catch (const ckpt::CheckpointError &e) {
-    throw OutputError(std::string("cannot resume: ") + e.what());
-  }
-  PluginRegistry reg;
-  const Scene scene = ckpt::resume_scene(loaded.sections, reg, a.allow_changed_diagnostics);
-  OutputDir out(a.resume, OutputDir::Resume{});
-  RunOptions opt;
-  opt.threads = a.threads;
-  opt.progress = !a.quiet && isatty(STDERR_FILENO);
-  return execute(scene, out, opt, (std::filesystem::path(out.path()) / "resolved.json").string(), &loaded);
-}
-
 int cmd_run(const Args &a) {
-  if (!a.resume.empty()) return cmd_resume(a);
+  if (!a.resume.empty()) {
+    if (!a.positional.empty() || !a.sets.empty() || !a.out.empty() || a.overwrite)
+      throw InputError("--resume DIR continues the run in DIR with the scene of its checkpoint: give no SCENE, "
+                       "--set, --out or --overwrite");
+    return resume_run(a.resume, a.threads, a.quiet, a.allow_changed_diagnostics);
+  }
   if (a.positional.size() != 1) throw InputError("usage: wetbed run SCENE [--out DIR] [--set PATH=VALUE ...]");
   PluginRegistry reg;
   Scene scene = load_scene(a.positional[0], a.sets, reg);
@@ -317,7 +252,7 @@ int cmd_run(const Args &a) {
   RunOptions opt;
   opt.threads = a.threads;
   opt.progress = !a.quiet && isatty(STDERR_FILENO);
-  return execute(scene, out, opt, std::filesystem::absolute(a.positional[0]).string(), nullptr);
+  return execute_run(scene, out, opt, std::filesystem::absolute(a.positional[0]).string(), nullptr);
 }
 
 }  // namespace

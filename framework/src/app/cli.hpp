@@ -1,4 +1,4 @@
-// The `wetbed` command line: run, check, plugins, describe.
+// The `wetbed` command line: run, check, plugins, describe, study, eval (cli.cpp).
 #pragma once
 
 namespace wetbed {

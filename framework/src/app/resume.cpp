@@ -1,0 +1,37 @@
+// `wetbed run --resume DIR`: the newest valid checkpoint of a run folder loaded, the scene
+// rebuilt from it, and the run continued in the same folder (outputs appended).
+#include "app/resume.hpp"
+
+#include "app/run.hpp"
+
+#include <wetbed/kernel/checkpoint.hpp>
+#include <wetbed/kernel/errors.hpp>
+#include <wetbed/kernel/output.hpp>
+#include <wetbed/kernel/registry.hpp>
+#include <wetbed/kernel/scene.hpp>
+#include <wetbed/kernel/simulation.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+namespace wetbed {
+
+int resume_run(const std::string &dir, int threads, bool quiet, bool allow_changed_diagnostics) {
+  ckpt::Loaded loaded;
+  try {
+    loaded = ckpt::load_newest(dir);
+  } catch (const ckpt::CheckpointError &e) {
+    throw OutputError(std::string("cannot resume: ") + e.what());
+  }
+  PluginRegistry reg;
+  const Scene scene = ckpt::resume_scene(loaded.sections, reg, allow_changed_diagnostics);
+  OutputDir out(dir, OutputDir::Resume{});
+  RunOptions opt;
+  opt.threads = threads;
+  opt.progress = !quiet && isatty(STDERR_FILENO);
+  return execute_run(scene, out, opt, (std::filesystem::path(out.path()) / "resolved.json").string(), &loaded);
+}
+
+}  // namespace wetbed
