@@ -154,8 +154,7 @@ void log_to_spdlog(void *, int level, const char *message) {
               "{}", message);
 }
 
-
-// The evaluator of args.kind, or InputError naming the kinds of this build.
+// The evaluator of `kind`, or InputError naming the kinds of this build.
 std::unique_ptr<Evaluator> make_evaluator(const std::string &kind) {
   auto &kinds = evaluator_registry();
   const auto kind_it = kinds.find(kind);

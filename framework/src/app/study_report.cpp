@@ -376,7 +376,6 @@ std::optional<fs::path> find_tool(const std::string &name, const fs::path &exe) 
   return std::nullopt;
 }
 
-
 }  // namespace
 
 std::string fmt_short(double x) {
