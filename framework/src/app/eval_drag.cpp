@@ -2,7 +2,7 @@
 // through the plugin's own compute_particles on a batch of one particle — the same call
 // the coupling makes in a run.
 //
-// Conventions (closures.md, plugin_abi.h wb_particle_batch):
+// Conventions (docs/closures.md, plugin_abi.h wb_particle_batch):
 //   Re = rho_g eps d W / mu  (given as `re`, or formed from the slip speed `slip` = W)
 //   f_hat = F_d / (3 pi mu d eps W)     (the closure's result)
 //   beta  = 18 mu eps phi f_hat / d^2   (kg m^-3 s^-1, phi = 1 - eps)

@@ -17,7 +17,6 @@
 // `wetbed plugins --json` and `describe` print are in schema.cpp.
 #include <wetbed/kernel/errors.hpp>
 #include <wetbed/kernel/registry.hpp>
-#include <wetbed/kernel/scene.hpp>
 
 #include "host/descriptor_check.hpp"
 #include "host/elf.hpp"
@@ -43,7 +42,7 @@ using host::split;
 
 namespace {
 
-// Libraries stay loaded for the life of the process (design.md §3): model descriptors
+// Libraries stay loaded for the life of the process (docs/architecture.md §3): model descriptors
 // and their strings are referenced from resolved scenes and instances long after a
 // registry is gone, and unloading code that may have registered thread-local
 // destructors or atexit handlers is a classic crash at exit. This list is deliberately
