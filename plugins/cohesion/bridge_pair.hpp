@@ -4,7 +4,7 @@
 // `double force(const BridgeShape&, double S, double V) const`), so the laws cannot drift
 // apart in how they treat walls, overlap, rupture or lubrication.
 //
-// Conventions (closures.md):
+// Conventions (docs/closures.md):
 //  - Radii: R = 2 r_eff = 2 R_i R_j / (R_i + R_j), the Derjaguin-equivalent radius (R for
 //    two equal spheres of radius R; 2 R_i for a wall, i.e. the wall is the limit
 //    R_j -> inf). Laws written for two equal spheres of radius R are evaluated with this R,

@@ -3,9 +3,11 @@
 #pragma once
 
 #include "bridge_pair.hpp"
+#include "bridge_params.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace wb::cohesion {
 
@@ -38,5 +40,15 @@ struct Weigert {
   }
   const BridgeParams &bp;
 };
+
+inline constexpr const char *kWeigertDoc =
+    "Weigert & Ripperger 1999 toroidal approximation: Ca = 1 + 6S/(2R), Ct = 1 + 1.1 "
+    "sin(theta), sin(beta) = [V/(0.12 Ca Ct (2R)^3)]^(1/4) (<= 1), r1 = (2R(1 - cos beta) "
+    "+ S)/(2 cos(beta + theta)), r2 = R sin(beta) - r1 (1 - sin(beta + theta)), F = pi R^2 "
+    "sin^2(beta) gamma (1/r1 - 1/r2) + 2 pi gamma R sin(beta) sin(beta + theta); 0 where "
+    "the toroid degenerates (r2 <= 0) or the total turns negative." WB_BRIDGE_COMMON_DOC;
+inline constexpr wb_model_desc kWeigertModel = wb::sdk::pair_model<BridgeModel<Weigert>>(
+    WB_STAGE_COHESION, Weigert::kName, "1.1.0", kWeigertDoc, kBridgeParams, WB_FIELD_BRIDGE,
+    BridgeModel<Weigert>::kSlots, kBridgeKnobs, std::size(kBridgeKnobs));
 
 }  // namespace wb::cohesion

@@ -4,9 +4,11 @@
 #pragma once
 
 #include "bridge_pair.hpp"
+#include "bridge_params.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace wb::cohesion {
 
@@ -77,5 +79,23 @@ struct WillettRegression {
   }
   const BridgeParams &bp;
 };
+
+inline constexpr const char *kWillettDoc =
+    "Willett et al. 2000 closed form: F = 2 pi R gamma cos(theta)/(1 + 2.1 s + 10 s^2), "
+    "s = (S/2) sqrt(R/V)." WB_BRIDGE_COMMON_DOC;
+inline constexpr wb_model_desc kWillettModel = wb::sdk::pair_model<BridgeModel<Willett>>(
+    WB_STAGE_COHESION, Willett::kName, "1.1.0", kWillettDoc, kBridgeParams, WB_FIELD_BRIDGE,
+    BridgeModel<Willett>::kSlots, kBridgeKnobs, std::size(kBridgeKnobs));
+
+inline constexpr const char *kWillettRegressionDoc =
+    "Willett et al. 2000 full regression: F = 2 pi R gamma F*, ln F* = f1 - f2 exp(f3 ln s "
+    "+ f4 ln^2 s), s = (S/2) sqrt(R/V), f_k polynomials in ln(V/R^3) with coefficients "
+    "linear and quadratic in theta (radians), from the paper's appendix (as in Yade's "
+    "Willett_numeric). Outside the fit (f4 > 0, f2 < 0) ln s is held at >= -700 and "
+    "f2 exp(..) at >= 0, so F* <= exp(f1) stays finite." WB_BRIDGE_COMMON_DOC;
+inline constexpr wb_model_desc kWillettRegressionModel =
+    wb::sdk::pair_model<BridgeModel<WillettRegression>>(
+        WB_STAGE_COHESION, WillettRegression::kName, "1.1.0", kWillettRegressionDoc, kBridgeParams,
+        WB_FIELD_BRIDGE, BridgeModel<WillettRegression>::kSlots, kBridgeKnobs, std::size(kBridgeKnobs));
 
 }  // namespace wb::cohesion

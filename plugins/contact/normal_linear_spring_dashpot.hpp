@@ -3,6 +3,7 @@
 #pragma once
 
 #include "contact_math.hpp"
+#include "contact_params.hpp"
 
 #include <wetbed/plugin_sdk.hpp>
 
@@ -126,5 +127,40 @@ class LinearSpringDashpotModel {
 
 using LinearSpringDashpot = LinearSpringDashpotModel<false>;
 using LinearSpringDashpotWet = LinearSpringDashpotModel<true>;
+
+inline constexpr wb_param kLinearSpringDashpotParams[] = {
+    wb::sdk::number("k", "N/m", 0, HUGE_VAL, nullptr, "normal spring stiffness", true),
+    wb::sdk::number("restitution", "1", 0, 1, nullptr,
+                    "normal coefficient of restitution e of a binary collision (exact without the "
+                    "tensile clip); sets the dashpot via zeta = -ln e / sqrt(pi^2 + ln^2 e)",
+                    true),
+    wb::sdk::flag("tensile_clip", "true", kTensileClipDoc),
+};
+
+inline constexpr wb_model_desc kLinearSpringDashpotModel =
+    wb::sdk::pair_model<LinearSpringDashpot>(
+        WB_STAGE_CONTACT_NORMAL, "linear_spring_dashpot", "1.0.0", kLinearSpringDashpotDoc,
+        kLinearSpringDashpotParams);
+
+inline constexpr wb_param kLinearSpringDashpotWetParams[] = {
+    wb::sdk::number("k", "N/m", 0, HUGE_VAL, nullptr, "normal spring stiffness", true),
+    wb::sdk::number("restitution", "1", 0, 1, nullptr,
+                    "dry restitution e_dry (pairs without a liquid bridge; wet pairs get "
+                    "e_dry exp(-St_c/St))",
+                    true),
+    wb::sdk::flag("tensile_clip", "true", kTensileClipDoc),
+    wb::sdk::number("viscosity", "Pa s", 0, HUGE_VAL, nullptr,
+                    "liquid viscosity mu of the Stokes number St = m_eff v_impact/(6 pi mu r_eff^2); "
+                    "leave the cohesion law's own viscosity at 0 (no double counting)",
+                    true),
+    wb::sdk::number("critical_stokes", "1", 0, HUGE_VAL, "10",
+                    "St_c of e_wet = e_dry exp(-St_c/St): of order 10, below which wet pairs "
+                    "hardly rebound (closures.md)"),
+};
+
+inline constexpr wb_model_desc kLinearSpringDashpotWetModel =
+    wb::sdk::pair_model<LinearSpringDashpotWet>(
+        WB_STAGE_CONTACT_NORMAL, "linear_spring_dashpot_wet", "1.0.0", kLinearSpringDashpotWetDoc,
+        kLinearSpringDashpotWetParams, WB_FIELD_BRIDGE, LinearSpringDashpotWet::kSlots);
 
 }  // namespace wb::contact

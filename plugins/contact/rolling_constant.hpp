@@ -3,6 +3,7 @@
 #pragma once
 
 #include "contact_math.hpp"
+#include "contact_params.hpp"
 
 #include <wetbed/plugin_sdk.hpp>
 
@@ -63,5 +64,16 @@ class RollingConstant {
 
   double mu_, mu_wall_;
 };
+
+inline constexpr wb_param kRollingConstantParams[] = {
+    wb::sdk::number("friction", "1", 0, HUGE_VAL, nullptr,
+                    "rolling friction coefficient mu_r (torque mu_r r_eff fn), dimensionless"),
+    wb::sdk::number("wall_friction", "1", 0, HUGE_VAL, "null", kWallFrictionDoc),
+};
+
+inline constexpr wb_model_desc kRollingConstantModel =
+    wb::sdk::pair_model<RollingConstant>(
+        WB_STAGE_ROLLING, "rolling_constant", "1.0.0", kRollingConstantDoc, kRollingConstantParams,
+        WB_FIELD_ROLLING_VELOCITY, 0);
 
 }  // namespace wb::contact

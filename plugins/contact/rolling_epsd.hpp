@@ -3,6 +3,7 @@
 #pragma once
 
 #include "contact_math.hpp"
+#include "contact_params.hpp"
 
 #include <wetbed/plugin_sdk.hpp>
 
@@ -117,5 +118,22 @@ class RollingEpsd {
 
   double mu_, mu_wall_, k_n_, damping_ratio_;
 };
+
+inline constexpr wb_param kRollingEpsdParams[] = {
+    wb::sdk::number("friction", "1", 0, HUGE_VAL, nullptr,
+                    "rolling friction coefficient mu_r (limit torque mu_r r_eff fn), dimensionless"),
+    wb::sdk::number("k_n", "N/m", 0, HUGE_VAL, nullptr,
+                    "normal contact stiffness used for the rolling stiffness k_r = 2.25 k_n mu_r^2 "
+                    "r_eff^2 (Ai et al. 2011); for Hertz use its stiffness at a typical overlap",
+                    true),
+    wb::sdk::number("damping_ratio", "1", 0, HUGE_VAL, "0.3",
+                    "rolling dashpot C_r = 2 damping_ratio sqrt(I_r k_r) (Ai et al. use 0.3)"),
+    wb::sdk::number("wall_friction", "1", 0, HUGE_VAL, "null", kWallFrictionDoc),
+};
+
+inline constexpr wb_model_desc kRollingEpsdModel =
+    wb::sdk::pair_model<RollingEpsd>(
+        WB_STAGE_ROLLING, "rolling_epsd", "1.0.0", kRollingEpsdDoc, kRollingEpsdParams,
+        WB_FIELD_ROLLING_VELOCITY, RollingEpsd::kSlots);
 
 }  // namespace wb::contact

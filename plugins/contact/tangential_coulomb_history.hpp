@@ -4,6 +4,7 @@
 #pragma once
 
 #include "contact_math.hpp"
+#include "contact_params.hpp"
 
 #include <wetbed/plugin_sdk.hpp>
 
@@ -110,5 +111,24 @@ class CoulombHistory {
 
   double k_, mu_, mu_wall_, damping_ratio_;
 };
+
+inline constexpr wb_param kCoulombHistoryParams[] = {
+    wb::sdk::number("k", "N/m", 0, HUGE_VAL, nullptr,
+                    "tangential spring stiffness (2/7 of the normal one matches the normal and "
+                    "tangential periods of solid spheres)",
+                    true),
+    wb::sdk::number("friction", "1", 0, HUGE_VAL, nullptr,
+                    "Coulomb sliding friction coefficient between particles"),
+    wb::sdk::number("wall_friction", "1", 0, HUGE_VAL, "null",
+                    "Coulomb friction against walls; null: same as friction. A wall's own "
+                    "friction in the scene overrides it"),
+    wb::sdk::number("damping_ratio", "1", 0, HUGE_VAL, "0",
+                    "tangential dashpot eta_t = 2 damping_ratio sqrt(k m_eff); 0: no dashpot"),
+};
+
+inline constexpr wb_model_desc kCoulombHistoryModel =
+    wb::sdk::pair_model<CoulombHistory>(
+        WB_STAGE_CONTACT_TANGENTIAL, "coulomb_history", "1.0.0", kCoulombHistoryDoc, kCoulombHistoryParams,
+        0, CoulombHistory::kSlots);
 
 }  // namespace wb::contact

@@ -1,6 +1,5 @@
-// Beetstra, van der Hoef & Kuipers (2007), AIChE J. 53:489, lattice-Boltzmann fit for
-// monodisperse arrays, 0.1 <= phi <= 0.6, Re <= 1000; and Tang et al. (2017) Eq. 15-17
-// as printed.
+// drag closure `beetstra`: Beetstra, van der Hoef & Kuipers (2007), AIChE J. 53:489,
+// lattice-Boltzmann fit for monodisperse arrays, 0.1 <= phi <= 0.6, Re <= 1000.
 #pragma once
 
 #include "drag_common.hpp"
@@ -32,20 +31,13 @@ struct Beetstra {
   }
 };
 
-// Tang et al. (2017) Eq. 15-17 taken literally:
-//   beta = K1 mu phi^2/(d^2 eps) + K2 mu phi Re/d^2,
-//   K1 = 180 + 18 eps^4/phi (1 + 1.5 sqrt(phi)),
-//   K2 = 0.31 (1/eps + 3 eps phi + 8.4 Re^-0.343)/(1 + 10^(3 phi) Re^(2 eps - 2.5)),
-// i.e. f_hat = beta d^2/(18 mu eps phi) = viscous part of Beetstra (identical; written
-// without the 0/0 of K1 phi^2 at eps = 1) + (0.31/18) Re/eps (...)/(...). Against
-// Beetstra the inertial term lacks one factor 1/eps (and rounds 0.413*18/24 = 0.30975 to
-// 0.31): at eps = 0.4, Re = 1000 it gives 45 % of Beetstra's drag. Provided so that
-// Tang's results can be reproduced and the difference shown; do not use it otherwise.
-struct BeetstraTang2017AsPrinted {
-  static constexpr const char *name = "beetstra_tang2017_as_printed";
-  static double f_hat(double eps, double re) {
-    return Beetstra::viscous(eps) + 0.31 / (18 * eps) * Beetstra::inertial_shape(eps, re);
-  }
-};
+inline constexpr const char *kBeetstraDoc =
+    "Beetstra, van der Hoef & Kuipers (2007): f_hat = 10 phi/eps^2 + eps^2 (1 + 1.5 "
+    "sqrt(phi)) + 0.413 Re/(24 eps^2) (1/eps + 3 eps phi + 8.4 Re^-0.343) / (1 + "
+    "10^(3 phi) Re^(-(1+4 phi)/2)); inertial term 0 at Re = 0. Fitted for phi <= 0.6, "
+    "Re <= 1000; -> 1 as Re -> 0, eps -> 1.";
+
+inline constexpr wb_model_desc kBeetstraModel =
+    wb::sdk::particle_model<ClosureModel<Beetstra>>(WB_STAGE_DRAG, Beetstra::name, "1.0.0", kBeetstraDoc);
 
 }  // namespace wb::drag

@@ -24,4 +24,12 @@ struct DiFelice {
   }
 };
 
+inline constexpr const char *kDiFeliceDoc =
+    "Di Felice (1994): F_d = 0.5 Cd rho (pi d^2/4) eps^(2-chi) W^2, Cd = (0.63 + "
+    "4.8/sqrt(Re))^2, chi = 3.7 - 0.65 exp(-(1.5 - log10 Re)^2/2); f_hat = (0.63 sqrt(Re) "
+    "+ 4.8)^2/24 eps^-chi, chi = 3.7 at Re = 0. Stokes limit 0.96 (Dallavalle's Cd), not 1.";
+
+inline constexpr wb_model_desc kDiFeliceModel =
+    wb::sdk::particle_model<ClosureModel<DiFelice>>(WB_STAGE_DRAG, DiFelice::name, "1.0.0", kDiFeliceDoc);
+
 }  // namespace wb::drag

@@ -11,23 +11,10 @@
 namespace wb::drag {
 
 // Cd Re / 24 of an isolated sphere, Schiller & Naumann (1933) with Cd = 0.44 above
-// Re = 1000: the form that stays finite at Re = 0 (Cd itself is 24/Re there).
+// Re = 1000: the form that stays finite at Re = 0 (Cd itself is 24/Re there). Shared by
+// schiller_naumann (at the single-sphere Re) and wen_yu (at the common Re).
 inline double schiller_naumann_cd_re_24(double re) {
   return re < 1000 ? 1 + 0.15 * std::pow(re, 0.687) : 0.44 * re / 24;
-}
-
-// Ergun (1952) as Gidaspow writes it, beta = 150 phi^2 mu/(eps d^2) + 1.75 rho phi W/d,
-// divided by 18 mu eps phi / d^2 (rho W d / mu = Re/eps):
-//   f_hat = (150/18) phi/eps^2 + (1.75/18) Re/eps^2
-inline double ergun_f_hat(double eps, double re) {
-  const double phi = 1 - eps;
-  return (150.0 / 18.0) * phi / (eps * eps) + (1.75 / 18.0) * re / (eps * eps);
-}
-
-// Wen & Yu (1966), beta = 3/4 Cd rho phi W eps^-1.65 / d, Cd from Schiller-Naumann at the
-// common Re, divided by 18 mu eps phi / d^2:   f_hat = (Cd Re/24) eps^-3.65
-inline double wen_yu_f_hat(double eps, double re) {
-  return schiller_naumann_cd_re_24(re) * std::pow(eps, -3.65);
 }
 
 // The host guards eps and forms Re >= 0; a value outside that is a kernel bug, reported
@@ -44,7 +31,8 @@ inline void check_input(const char *model, const wb_particle_batch &b, size_t k)
 }
 
 // One model class per closure: `Closure` has `static constexpr const char *name` and
-// `static double f_hat(double eps, double re)`.
+// `static double f_hat(double eps, double re)`; its header defines the descriptor
+// `particle_model<ClosureModel<Closure>>(WB_STAGE_DRAG, Closure::name, version, doc)`.
 template <class Closure>
 struct ClosureModel {
   ClosureModel(const wb::sdk::Params &, const wb_host *) {}

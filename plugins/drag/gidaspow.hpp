@@ -1,28 +1,14 @@
-// Gidaspow (1994) and its two parts, Ergun (1952) and Wen & Yu (1966), as Tang et al.
-// (2017) Eq. 22-23 write them. Common Re = rho eps d W / mu in Cd.
+// drag closure `gidaspow`: Gidaspow (1994) as Tang et al. (2017) Eq. 22-23 write it,
+// Ergun (ergun.hpp) below eps = 0.8 and Wen & Yu (wen_yu.hpp) above.
 #pragma once
 
-#include "drag_common.hpp"
+#include "ergun.hpp"
+#include "wen_yu.hpp"
 
 namespace wb::drag {
 
-// Ergun for every eps: f_hat = (150/18) phi/eps^2 + (1.75/18) Re/eps^2.
-// A packed-bed correlation: it has no single-particle limit (f_hat -> 0 as eps -> 1 at
-// Re = 0, instead of 1); use it for dense beds only.
-struct Ergun {
-  static constexpr const char *name = "ergun";
-  static double f_hat(double eps, double re) { return ergun_f_hat(eps, re); }
-};
-
-// Wen-Yu for every eps: f_hat = (Cd Re/24) eps^-3.65, Cd = 24/Re (1 + 0.15 Re^0.687) for
-// Re < 1000, 0.44 above (so f_hat = (1 + 0.15 Re^0.687) eps^-3.65 below Re = 1000).
-struct WenYu {
-  static constexpr const char *name = "wen_yu";
-  static double f_hat(double eps, double re) { return wen_yu_f_hat(eps, re); }
-};
-
-// Gidaspow: Ergun for eps <= 0.8, Wen-Yu for eps > 0.8, as published: DISCONTINUOUS at
-// eps = 0.8 (at Re = 0 Ergun gives 2.60 and Wen-Yu 2.26, at Re = 1000 154.5 and 41.4).
+// Ergun for eps <= 0.8, Wen-Yu for eps > 0.8, as published: DISCONTINUOUS at eps = 0.8
+// (at Re = 0 Ergun gives 2.60 and Wen-Yu 2.26, at Re = 1000 154.5 and 41.4).
 struct Gidaspow {
   static constexpr const char *name = "gidaspow";
   static constexpr double switch_eps = 0.8;
@@ -30,5 +16,14 @@ struct Gidaspow {
     return eps <= switch_eps ? ergun_f_hat(eps, re) : wen_yu_f_hat(eps, re);
   }
 };
+
+inline constexpr const char *kGidaspowDoc =
+    "Gidaspow (1994) as Tang et al. (2017) Eq. 22-23: eps <= 0.8 Ergun, f_hat = (150/18) "
+    "phi/eps^2 + (1.75/18) Re/eps^2; eps > 0.8 Wen-Yu, f_hat = (Cd Re/24) eps^-3.65, Cd = "
+    "24/Re (1 + 0.15 Re^0.687) for Re < 1000, 0.44 above. Discontinuous at eps = 0.8, as "
+    "published (no blending).";
+
+inline constexpr wb_model_desc kGidaspowModel =
+    wb::sdk::particle_model<ClosureModel<Gidaspow>>(WB_STAGE_DRAG, Gidaspow::name, "1.0.0", kGidaspowDoc);
 
 }  // namespace wb::drag

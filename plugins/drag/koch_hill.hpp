@@ -32,4 +32,14 @@ struct KochHill {
   }
 };
 
+inline constexpr const char *kKochHillDoc =
+    "Koch & Hill (2001) as Tang et al. (2017) Eq. 19-21: f_hat = eps (F0 + 0.5 F3 Re), "
+    "F0 = [1 + 3 sqrt(phi/2) + (135/64) phi ln phi + 16.14 phi]/[1 + 0.681 phi - 8.48 "
+    "phi^2 + 8.16 phi^3] for phi < 0.4, 10 phi/eps^3 otherwise (1 % step at 0.4); F3 = "
+    "0.0673 + 0.212 phi + 0.0232/eps^5. Hill-Koch-Ladd's radius-based Re is Re/2, hence "
+    "0.5 F3 Re. Not MFiX's blended variant.";
+
+inline constexpr wb_model_desc kKochHillModel =
+    wb::sdk::particle_model<ClosureModel<KochHill>>(WB_STAGE_DRAG, KochHill::name, "1.0.0", kKochHillDoc);
+
 }  // namespace wb::drag

@@ -19,4 +19,12 @@ struct Tenneti {
   }
 };
 
+inline constexpr const char *kTennetiDoc =
+    "Tenneti, Garg & Subramaniam (2011): f_hat = (1 + 0.15 Re^0.687)/eps^3 + 5.81 "
+    "phi/eps^3 + 0.48 phi^(1/3)/eps^4 + phi^3 Re (0.95 + 0.61 phi^3/eps^2). Fitted for "
+    "0.1 <= phi <= 0.5, 0.01 <= Re <= 300.";
+
+inline constexpr wb_model_desc kTennetiModel =
+    wb::sdk::particle_model<ClosureModel<Tenneti>>(WB_STAGE_DRAG, Tenneti::name, "1.0.0", kTennetiDoc);
+
 }  // namespace wb::drag

@@ -1,0 +1,71 @@
+// The descriptor parts every liquid-bridge law shares: the parameter table (the contract
+// of effects.cohesion), the knobs, and the doc text on the machinery of bridge_pair.hpp
+// that each law's doc string ends with.
+#pragma once
+
+#include <wetbed/plugin_sdk.hpp>
+
+#include <cmath>
+
+namespace wb::cohesion {
+
+// Every law takes the same parameters (the contract of effects.cohesion).
+inline constexpr wb_param kBridgeParams[] = {
+    wb::sdk::number("surface_tension", "N/m", 0, HUGE_VAL, nullptr,
+                    "liquid surface tension gamma (water 0.072 N/m at 20 C)", true),
+    wb::sdk::number("contact_angle_deg", "deg", 0, 90, "0",
+                    "liquid-solid contact angle theta in degrees (converted to radians for every "
+                    "formula); 0: perfect wetting"),
+    wb::sdk::number("viscosity", "Pa s", 0, HUGE_VAL, "0",
+                    "liquid dynamic viscosity mu of the lubrication force; 0 (default): no "
+                    "lubrication force. Do not combine mu > 0 with the wet-restitution contact law "
+                    "linear_spring_dashpot_wet: both model the same viscous loss"),
+    wb::sdk::number("min_gap", "m", 0, HUGE_VAL, "1e-5",
+                    "the capillary law sees max(gap, min_gap): the force at any overlap depth is the "
+                    "force at this gap (Tang et al. 2017 use 1e-5 m); 0: the S -> 0+ limit"),
+    wb::sdk::number("lubrication_min_gap", "m", 0, HUGE_VAL, "1e-6",
+                    "the lubrication force sees max(gap, lubrication_min_gap): the 1/S divergence is "
+                    "cut at the surface-roughness scale (1e-6 m, typical asperities of glass beads; "
+                    "Tang et al. 2017 use 1e-5 m)",
+                    true),
+    wb::sdk::choice("rupture", "lian|willett", "\"lian\"",
+                    "rupture distance: lian = Lian et al. 1993, S_c = (1 + theta/2) V^(1/3) (Tang "
+                    "Eq. 12-13); willett = Willett et al. 2000 eq. 15, S_c = R (1 + theta/2) "
+                    "(V*^(1/3) + 0.1 V*^(2/3)), V* = V/R^3, R = 2 r_eff"),
+    wb::sdk::choice("lubrication_radius", "reduced|particle", "\"reduced\"",
+                    "radius R_l of the lubrication forces: reduced = r_eff = R_i R_j/(R_i + R_j) "
+                    "(lubrication theory; R_i for a wall); particle = the particle radius as Tang "
+                    "et al. 2017 Eq. 10-11 write it (2 r_eff, i.e. R for equal spheres; R_i for a "
+                    "wall): 4x the normal and ~2x the tangential force of 'reduced'"),
+    wb::sdk::integer("lubrication_coordination", "1", 1, 64, "6",
+                     "z: each bridge's implicit lubrication update removes at most 1/z of its "
+                     "pair's relative momentum per step, so a particle holding up to 2z stiff "
+                     "bridges stays stable (up to z: monotone). 1: the exact exponential decay of "
+                     "an isolated pair"),
+};
+
+// A macro, not a constant: each law's doc is one string literal, the law's own formula
+// followed by this text.
+#define WB_BRIDGE_COMMON_DOC                                                               \
+  " Radius convention: R = 2 r_eff = 2 R_i R_j/(R_i + R_j) (R for equal spheres; a wall "  \
+  "is the limit R_j -> inf, R = 2 R_i). The capillary formula is evaluated at "             \
+  "S = max(gap, min_gap), so any overlap gives the bounded force at min_gap; it is zero "  \
+  "for a pair without a bridge (bridge_volume = 0) and beyond the rupture distance "        \
+  "(Lian 1993 S_c = (1 + theta/2) V^(1/3) by default, or Willett 2000 eq. 15), which is "   \
+  "written to rupture_distance for every bridge. Attraction: fn -= F. Lubrication "         \
+  "(viscosity > 0): F_n = 6 pi mu R_l^2 v_n / S, F_t = 6 pi mu R_l v_t (8/15 ln(R_l/S) + "  \
+  "0.9588), bracket clipped at 0, S = max(gap, lubrication_min_gap), R_l = r_eff "          \
+  "(or Tang's particle radius); integrated as the exact exponential decay of the pair's "  \
+  "relative velocity over the step, F = c v (1 - exp(-x))/x, x = z c dt/m (m = m_eff "      \
+  "normal, 2/7 m_eff tangential for solid spheres, z = lubrication_coordination): "        \
+  "unconditionally stable, never reverses the pair's velocity, no time-step bound. Not "   \
+  "to be combined with the wet restitution of linear_spring_dashpot_wet (double counting " \
+  "of the viscous loss)."
+
+inline constexpr wb_knob kBridgeKnobs[] = {
+    {"min_gap", "capillary gap clamp: the force of overlapping pairs (smaller: closer to "
+                "the S -> 0 limit)"},
+    {"lubrication_min_gap", "lubrication cut-off: stiffer, more dissipative near contact"},
+};
+
+}  // namespace wb::cohesion
