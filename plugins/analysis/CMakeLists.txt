@@ -1,22 +1,5 @@
-# Diagnostics and writers: one file per model, registered in plugin.cpp.
-wetbed_add_plugin(wetbed_analysis SOURCES
-  plugin.cpp
-  vtk.cpp
-  trajectory.cpp
-  energy.cpp
-  timing.cpp
-  particle_fields.cpp
-  velocity_profiles.cpp
-  mass_flux.cpp
-  granular_temperature.cpp
-  lacey_mixing.cpp
-  bed_height.cpp
-  circulation_rate.cpp
-  collisions.cpp
-  spectrum.cpp
-  pressure_drop.cpp
-  spout.cpp
-  grid_vtk.cpp
-  forces.cpp
-  bridges.cpp
-  force_ratio.cpp)
+# Diagnostics and writers: one source file per model (listed in plugin.cpp) plus the
+# shared helpers; every .cpp of this folder is part of the library (CONFIGURE_DEPENDS: a
+# new file is picked up by the next build without re-running cmake by hand).
+file(GLOB _wetbed_analysis_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+wetbed_add_plugin(wetbed_analysis SOURCES ${_wetbed_analysis_sources})

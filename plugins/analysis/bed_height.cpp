@@ -1,11 +1,11 @@
 // bed_height: the expanded bed height from the laterally averaged solids-fraction
 // profile (Tang et al. 2017, Sec. 3.4.2 / 3.5.2, Fig. 14, 20).
-#include "particle_fields.hpp"
+#include "time_average.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -34,13 +34,12 @@ const wb_param kParams[] = {
     average_start_param(),
 };
 
-class BedHeight {
+// no binned sums: the height's moments and the profile (its length known at the first
+// call) are kept here
+class BedHeight : public TimeAverage {
  public:
   BedHeight(const wb::sdk::Params &p, const wb_host *host)
-      : host_(host),
-        dz_(p.number("dz")),
-        threshold_(p.number("threshold")),
-        average_start_(p.number("average_start")) {}
+      : TimeAverage(p, host, 0, 0), dz_(p.number("dz")), threshold_(p.number("threshold")) {}
 
   const char *analyze(const wb_state_view &v) {
     const size_t layers = layers_for(v, dz_);
@@ -50,14 +49,13 @@ class BedHeight {
     const double dz = (v.domain_hi[2] - v.domain_lo[2]) / static_cast<double>(layers);
     if (!v.final_call) sample(v, layers, dz);
     if (v.final_call) write(v, dz);
-    observables_ = observables(v, dz);
-    return observables_.c_str();
+    return publish(observables(v, dz));
   }
 
   std::string save_state() const {
     StateOut o(kTag);
-    o.u64(header_ ? 1 : 0);
-    o.u64(n_);
+    save_header(o);
+    save_samples(o);
     o.f64(sum_), o.f64(sum2_), o.f64(min_), o.f64(max_);
     o.u64(profile_.size());
     o.vec(profile_);
@@ -65,13 +63,12 @@ class BedHeight {
   }
   void load_state(const std::string &s) {
     StateIn in(s, kTag);
-    header_ = in.u64() != 0;
-    n_ = in.u64();
+    load_header(in);
+    load_samples(in);
     sum_ = in.f64(), sum2_ = in.f64(), min_ = in.f64(), max_ = in.f64();
     in.vec(profile_, static_cast<size_t>(in.u64()), "profile");
     in.done();
   }
-  std::string wb_state_buffer_;
 
  private:
   static constexpr const char *kTag = "bed_height/1";
@@ -81,22 +78,18 @@ class BedHeight {
     need("bed_height", "x", v.x, v.n), need("bed_height", "y", v.y, v.n);
     const std::vector<double> phi = solids_profile(v, layers);
     const double h = bed_height_of(phi, v.domain_lo[2], dz, threshold_);
-    if (v.time >= average_start_ - 0.5 * v.dt) {
-      ++n_;
+    if (in_window(v)) {
+      count_sample();
       sum_ += h, sum2_ += h * h;
       min_ = std::min(min_, h), max_ = std::max(max_, h);
       for (size_t k = 0; k < layers; ++k) profile_[k] += phi[k];
     }
-    std::string row;
-    if (!header_) row = "t [s],height [m]\n";
-    row += csv_row({v.time, h});
-    wb::sdk::Host(host_).append_file("bed_height.csv", row);
-    header_ = true;
+    append_row("bed_height.csv", "t [s],height [m]\n", csv_row({v.time, h}));
   }
 
   std::vector<double> mean_profile() const {
     std::vector<double> p = profile_;
-    for (double &x : p) x = n_ ? x / static_cast<double>(n_) : 0.0;
+    for (double &x : p) x = samples() ? x / static_cast<double>(samples()) : 0.0;
     return p;
   }
 
@@ -104,15 +97,15 @@ class BedHeight {
     std::string csv = "z [m],eps_s [1]\n";
     const std::vector<double> p = mean_profile();
     for (size_t k = 0; k < p.size(); ++k)
-      csv += csv_row({v.domain_lo[2] + (static_cast<double>(k) + 0.5) * dz, n_ ? p[k] : NAN});
-    wb::sdk::Host(host_).write_file("bed_height_profile.csv", csv);
+      csv += csv_row({v.domain_lo[2] + (static_cast<double>(k) + 0.5) * dz, samples() ? p[k] : NAN});
+    host().write_file("bed_height_profile.csv", csv);
   }
 
   std::string observables(const wb_state_view &v, double dz) const {
-    if (n_ == 0) return nlohmann::json{{"samples", 0}}.dump();
-    const double n = static_cast<double>(n_), mean = sum_ / n;
+    if (samples() == 0) return nlohmann::json{{"samples", 0}}.dump();
+    const double n = static_cast<double>(samples()), mean = sum_ / n;
     return nlohmann::json{
-        {"samples", n_},
+        {"samples", samples()},
         {"mean", mean},
         {"std", std::sqrt(std::max(0.0, sum2_ / n - mean * mean))},
         {"min", min_},
@@ -121,13 +114,9 @@ class BedHeight {
         .dump();
   }
 
-  const wb_host *host_;
-  double dz_, threshold_, average_start_;
-  bool header_ = false;
-  uint64_t n_ = 0;
+  double dz_, threshold_;
   double sum_ = 0, sum2_ = 0, min_ = HUGE_VAL, max_ = -HUGE_VAL;
   std::vector<double> profile_;
-  std::string observables_;
 };
 
 }  // namespace
@@ -136,4 +125,4 @@ wb_model_desc bed_height_model() {
   return wb::sdk::analysis_model<BedHeight>("bed_height", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

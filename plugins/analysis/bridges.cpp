@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -102,4 +102,4 @@ wb_model_desc bridges_model() {
   return wb::sdk::analysis_model<Bridges>("bridges", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -1,11 +1,11 @@
 // circulation_rate: solids circulation rate by the Geldart counter-current model
 // (Geldart et al. 1986; Tang et al. 2017, Eq. 26, Fig. 25).
-#include "particle_fields.hpp"
+#include "time_average.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -35,35 +35,31 @@ const wb_param kParams[] = {
     average_start_param(),
 };
 
-class CirculationRate {
+// one bin of time sums: rate, bed_height, eps_s_bulk, f_neg, v_neg (the observables are their means)
+class CirculationRate : public TimeAverage {
  public:
   CirculationRate(const wb::sdk::Params &p, const wb_host *host)
-      : host_(host),
-        dz_(p.number("dz")),
-        threshold_(p.number("threshold")),
-        average_start_(p.number("average_start")) {}
+      : TimeAverage(p, host, 1, 5), dz_(p.number("dz")), threshold_(p.number("threshold")) {}
 
   const char *analyze(const wb_state_view &v) {
     if (!v.final_call) sample(v);
-    observables_ = observables();
-    return observables_.c_str();
+    return publish(observables());
   }
 
   std::string save_state() const {
     StateOut o(kTag);
-    o.u64(header_ ? 1 : 0);
-    o.u64(n_);
-    o.vec(sum_);
+    save_header(o);
+    save_samples(o);
+    save_sums(o);
     return o.take();
   }
   void load_state(const std::string &s) {
     StateIn in(s, kTag);
-    header_ = in.u64() != 0;
-    n_ = in.u64();
-    in.vec(sum_, sum_.size(), "mean");
+    load_header(in);
+    load_samples(in);
+    load_sums(in, "mean");
     in.done();
   }
-  std::string wb_state_buffer_;
 
  private:
   static constexpr const char *kTag = "circulation_rate/1";
@@ -93,33 +89,25 @@ class CirculationRate {
       v_neg = vneg > 0 ? vneg_speed / vneg : 0.0;
       rate = (mb / vb) * eps * f_neg * v_neg * area;
     }
-    if (v.time >= average_start_ - 0.5 * v.dt) {
-      ++n_;
+    if (in_window(v)) {
+      count_sample();
       const double parts[5] = {rate, h, eps, f_neg, v_neg};
-      for (size_t q = 0; q < 5; ++q) sum_[q] += parts[q];
+      for (size_t q = 0; q < 5; ++q) sums(0)[q] += parts[q];
     }
-    std::string row;
-    if (!header_)
-      row = "t [s],rate [kg/s],bed_height [m],eps_s_bulk [1],f_neg [1],v_neg [m/s]\n";
-    row += csv_row({v.time, rate, h, eps, f_neg, v_neg});
-    wb::sdk::Host(host_).append_file("circulation_rate.csv", row);
-    header_ = true;
+    append_row("circulation_rate.csv",
+               "t [s],rate [kg/s],bed_height [m],eps_s_bulk [1],f_neg [1],v_neg [m/s]\n",
+               csv_row({v.time, rate, h, eps, f_neg, v_neg}));
   }
 
   std::string observables() const {
-    nlohmann::json o = {{"samples", n_}};
+    nlohmann::json o = {{"samples", samples()}};
     const char *names[5] = {"rate", "bed_height", "eps_s_bulk", "f_neg", "v_neg"};
     for (size_t q = 0; q < 5; ++q)
-      o[names[q]] = n_ ? nlohmann::json(sum_[q] / static_cast<double>(n_)) : nlohmann::json();
+      o[names[q]] = samples() ? nlohmann::json(sums(0)[q] / static_cast<double>(samples())) : nlohmann::json();
     return o.dump();
   }
 
-  const wb_host *host_;
-  double dz_, threshold_, average_start_;
-  bool header_ = false;
-  uint64_t n_ = 0;
-  std::vector<double> sum_ = std::vector<double>(5, 0.0);
-  std::string observables_;
+  double dz_, threshold_;
 };
 
 }  // namespace
@@ -128,4 +116,4 @@ wb_model_desc circulation_rate_model() {
   return wb::sdk::analysis_model<CirculationRate>("circulation_rate", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -1,11 +1,11 @@
 // collisions: share of particles in contact with another particle and with a wall over
 // time, and contact counts (Tang et al. 2017, Fig. 27b).
-#include "particle_fields.hpp"
+#include "time_average.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -29,33 +29,31 @@ const wb_param kParams[] = {
     average_start_param(),
 };
 
-class Collisions {
+// one bin of time sums: share_particle, share_wall, share_any, coordination (the observables are their means)
+class Collisions : public TimeAverage {
  public:
   Collisions(const wb::sdk::Params &p, const wb_host *host)
-      : host_(host), contact_gap_(p.number("contact_gap")),
-        average_start_(p.number("average_start")) {}
+      : TimeAverage(p, host, 1, 4), contact_gap_(p.number("contact_gap")) {}
 
   const char *analyze(const wb_state_view &v) {
     if (!v.final_call) sample(v);
-    observables_ = observables();
-    return observables_.c_str();
+    return publish(observables());
   }
 
   std::string save_state() const {
     StateOut o(kTag);
-    o.u64(header_ ? 1 : 0);
-    o.u64(n_);
-    o.vec(sum_);
+    save_header(o);
+    save_samples(o);
+    save_sums(o);
     return o.take();
   }
   void load_state(const std::string &s) {
     StateIn in(s, kTag);
-    header_ = in.u64() != 0;
-    n_ = in.u64();
-    in.vec(sum_, sum_.size(), "mean");
+    load_header(in);
+    load_samples(in);
+    load_sums(in, "mean");
     in.done();
   }
-  std::string wb_state_buffer_;
 
  private:
   static constexpr const char *kTag = "collisions/1";
@@ -87,34 +85,26 @@ class Collisions {
     for (uint8_t t : touch_) with_p += t & 1, with_w += (t >> 1) & 1, with_any += t != 0;
     const double n = static_cast<double>(v.n), inv = v.n ? 1.0 / n : 0.0;
     const double parts[4] = {with_p * inv, with_w * inv, with_any * inv, 2 * pp * inv};
-    if (v.time >= average_start_ - 0.5 * v.dt) {
-      ++n_;
-      for (size_t q = 0; q < 4; ++q) sum_[q] += parts[q];
+    if (in_window(v)) {
+      count_sample();
+      for (size_t q = 0; q < 4; ++q) sums(0)[q] += parts[q];
     }
-    std::string row;
-    if (!header_)
-      row = "t [s],particles [1],share_particle [1],share_wall [1],share_any [1],"
-            "contacts_particle [1],contacts_wall [1],coordination [1]\n";
-    row += csv_row({v.time, n, parts[0], parts[1], parts[2], pp, pw, parts[3]});
-    wb::sdk::Host(host_).append_file("collisions.csv", row);
-    header_ = true;
+    append_row("collisions.csv",
+               "t [s],particles [1],share_particle [1],share_wall [1],share_any [1],"
+               "contacts_particle [1],contacts_wall [1],coordination [1]\n",
+               csv_row({v.time, n, parts[0], parts[1], parts[2], pp, pw, parts[3]}));
   }
 
   std::string observables() const {
-    nlohmann::json o = {{"samples", n_}};
+    nlohmann::json o = {{"samples", samples()}};
     const char *names[4] = {"share_particle", "share_wall", "share_any", "coordination"};
     for (size_t q = 0; q < 4; ++q)
-      o[names[q]] = n_ ? nlohmann::json(sum_[q] / static_cast<double>(n_)) : nlohmann::json();
+      o[names[q]] = samples() ? nlohmann::json(sums(0)[q] / static_cast<double>(samples())) : nlohmann::json();
     return o.dump();
   }
 
-  const wb_host *host_;
-  double contact_gap_, average_start_;
-  bool header_ = false;
-  uint64_t n_ = 0;
-  std::vector<double> sum_ = std::vector<double>(4, 0.0);
-  std::vector<uint8_t> touch_;
-  std::string observables_;
+  double contact_gap_;
+  std::vector<uint8_t> touch_;  // scratch of one sample
 };
 
 }  // namespace
@@ -123,4 +113,4 @@ wb_model_desc collisions_model() {
   return wb::sdk::analysis_model<Collisions>("collisions", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -113,4 +113,4 @@ wb_model_desc energy_model() {
   return wb::sdk::analysis_model<Energy>("energy", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

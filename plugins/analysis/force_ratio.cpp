@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -150,4 +150,4 @@ wb_model_desc force_ratio_model() {
   return wb::sdk::analysis_model<ForceRatio>("force_ratio", "1.0.0", kDoc, kParams, WB_VIEW_FORCE_SPLIT);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

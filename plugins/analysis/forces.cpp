@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -220,4 +220,4 @@ wb_model_desc forces_model() {
   return wb::sdk::analysis_model<Forces>("forces", "1.0.0", kDoc, kParams, WB_VIEW_FORCE_SPLIT);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 
 struct GasGrid {
   std::array<size_t, 3> n{};
@@ -87,4 +87,4 @@ inline double layer_mean_at(const GasGrid &g, const double *field, double z) {
   return (1 - w) * layer_mean(g, field, k) + w * layer_mean(g, field, k + 1);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

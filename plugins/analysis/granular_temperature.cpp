@@ -1,11 +1,11 @@
 // granular_temperature: per-cell particle granular temperature, time-averaged, binned
 // against the local solids fraction (Tang et al. 2017, Eq. 24-26, Fig. 17, 18, 23, 24).
-#include "particle_fields.hpp"
+#include "time_average.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -46,19 +46,12 @@ const wb_param kParams[] = {
     average_start_param(),
 };
 
-class GranularTemperature {
+// time sums per cell, over samples at t >= average_start: theta sum, theta count, eps_s
+// sum, sum of the cell-mean velocity (3, over the samples with a value)
+class GranularTemperature : public TimeAverage {
  public:
   GranularTemperature(const wb::sdk::Params &p, const wb_host *host)
-      : host_(host),
-        cells_(cells_param("granular_temperature", p)),
-        min_n_(static_cast<double>(p.integer("min_particles"))),
-        bins_(static_cast<size_t>(p.integer("phi_bins"))),
-        phi_max_(p.number("phi_max")),
-        vtr_(p.flag("vtr")),
-        average_start_(p.number("average_start")),
-        ncell_(cells_[0] * cells_[1] * cells_[2]),
-        acc_(ncell_ * kSlots, 0.0),
-        bin_(bins_ * 2, 0.0) {
+      : GranularTemperature(p, host, cells_param("granular_temperature", p)) {
     if (min_n_ < 2)
       throw wb::sdk::Failure("granular_temperature: parameter 'min_particles' = " +
                              fmt_g17(min_n_) + " must be >= 2 (one particle has no fluctuation)");
@@ -68,33 +61,39 @@ class GranularTemperature {
     const SampleGrid g(cells_, v.domain_lo, v.domain_hi);
     if (!v.final_call) sample(v, g);
     if (v.final_call) write(g, v.time);
-    observables_ = observables();
-    return observables_.c_str();
+    return publish(observables());
   }
 
   std::string save_state() const {
     StateOut o(kTag);
-    o.u64(samples_);
-    o.u64(header_ ? 1 : 0);
-    o.vec(acc_);
+    save_samples(o);
+    save_header(o);
+    save_sums(o);
     o.vec(bin_);
     return o.take();
   }
   void load_state(const std::string &s) {
     StateIn in(s, kTag);
-    samples_ = in.u64();
-    header_ = in.u64() != 0;
-    in.vec(acc_, acc_.size(), "cell accumulator");
+    load_samples(in);
+    load_header(in);
+    load_sums(in, "cell accumulator");
     in.vec(bin_, bin_.size(), "bin accumulator");
     in.done();
   }
-  std::string wb_state_buffer_;
 
  private:
   static constexpr const char *kTag = "granular_temperature/1";
-  // per cell, over samples at t >= average_start: theta sum, theta count, eps_s sum,
-  // sum of the cell-mean velocity (3, over the samples with a value)
   static constexpr size_t kSlots = 6;
+
+  GranularTemperature(const wb::sdk::Params &p, const wb_host *host, const std::array<size_t, 3> &cells)
+      : TimeAverage(p, host, cells[0] * cells[1] * cells[2], kSlots),
+        cells_(cells),
+        min_n_(static_cast<double>(p.integer("min_particles"))),
+        bins_(static_cast<size_t>(p.integer("phi_bins"))),
+        phi_max_(p.number("phi_max")),
+        vtr_(p.flag("vtr")),
+        ncell_(cells_[0] * cells_[1] * cells_[2]),
+        bin_(bins_ * 2, 0.0) {}
 
   void sample(const wb_state_view &v, const SampleGrid &g) {
     const char *m = "granular_temperature";
@@ -122,42 +121,39 @@ class GranularTemperature {
                    ez = v.vz[k] - s[3] / s[0];
       fluct_[c] += ex * ex + ey * ey + ez * ez;
     }
-    const bool averaging = v.time >= average_start_ - 0.5 * v.dt;
+    const bool averaging = in_window(v);
     const double inv_vol = 1.0 / g.cell_volume();
     double theta_sum = 0, cells = 0;
     for (size_t c = 0; c < ncell_; ++c) {
       const double *s = &sum_[c * 5];
       const double eps = s[4] * inv_vol;
-      if (averaging) acc_[c * kSlots + 2] += eps;
+      if (averaging) sums(c)[2] += eps;
       if (s[0] < min_n_) continue;
       const double theta = fluct_[c] / (3.0 * s[0]);
       theta_sum += theta, cells += 1;
       if (!averaging) continue;
-      double *a = &acc_[c * kSlots];
+      double *a = sums(c);
       a[0] += theta, a[1] += 1;
       a[3] += s[1] / s[0], a[4] += s[2] / s[0], a[5] += s[3] / s[0];
       const size_t b = std::min(bins_ - 1, static_cast<size_t>(std::max(0.0, eps) / phi_max_ *
                                                                static_cast<double>(bins_)));
       bin_[2 * b] += theta, bin_[2 * b + 1] += 1;
     }
-    if (averaging) ++samples_;
-    std::string row;
-    if (!header_) row = "t [s],theta_mean [m^2/s^2],cells [1]\n";
-    row += csv_row({v.time, cells > 0 ? theta_sum / cells : NAN, cells});
-    wb::sdk::Host(host_).append_file("granular_temperature.csv", row);
-    header_ = true;
+    if (averaging) count_sample();
+    append_row("granular_temperature.csv", "t [s],theta_mean [m^2/s^2],cells [1]\n",
+               csv_row({v.time, cells > 0 ? theta_sum / cells : NAN, cells}));
   }
 
   double theta_avg(size_t c) const {
-    const double *a = &acc_[c * kSlots];
+    const double *a = sums(c);
     return a[1] > 0 ? a[0] / a[1] : NAN;
   }
 
   void write(const SampleGrid &g, double time) const {
-    const double ns = static_cast<double>(samples_);
+    const double ns = static_cast<double>(samples());
     std::vector<double> theta(ncell_), eps(ncell_), count(ncell_), vel(3 * ncell_);
     for (size_t c = 0; c < ncell_; ++c) {
-      const double *a = &acc_[c * kSlots];
+      const double *a = sums(c);
       theta[c] = a[1] > 0 ? a[0] / a[1] : 0.0;
       eps[c] = ns > 0 ? a[2] / ns : 0.0;
       count[c] = a[1];
@@ -176,7 +172,7 @@ class GranularTemperature {
       phi += csv_row({(static_cast<double>(b) + 0.5) * phi_max_ / static_cast<double>(bins_),
                       bin_[2 * b + 1] > 0 ? bin_[2 * b] / bin_[2 * b + 1] : NAN,
                       bin_[2 * b + 1]});
-    wb::sdk::Host h(host_);
+    const wb::sdk::Host h = host();
     h.write_file("granular_temperature_cells.csv", cells);
     h.write_file("granular_temperature_phi.csv", phi);
     if (vtr_)
@@ -199,27 +195,22 @@ class GranularTemperature {
         at = (static_cast<double>(b) + 0.5) * phi_max_ / static_cast<double>(bins_);
       }
     auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-    return nlohmann::json{{"samples", samples_},
+    return nlohmann::json{{"samples", samples()},
                           {"theta_max", num(n > 0 ? tmax : NAN)},
                           {"theta_mean", num(n > 0 ? tsum / n : NAN)},
                           {"eps_s_at_peak", num(at)}}
         .dump();
   }
 
-  const wb_host *host_;
   std::array<size_t, 3> cells_;
   double min_n_;
   size_t bins_;
   double phi_max_;
   bool vtr_;
-  double average_start_;
   size_t ncell_;
-  std::vector<double> acc_, bin_;
-  uint64_t samples_ = 0;
-  bool header_ = false;
+  std::vector<double> bin_;           // per phi bin: theta sum, count
   std::vector<size_t> cell_of_;       // scratch of one sample
   std::vector<double> sum_, fluct_;   // scratch of one sample
-  std::string observables_;
 };
 
 }  // namespace
@@ -229,4 +220,4 @@ wb_model_desc granular_temperature_model() {
                                                       kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -164,4 +164,4 @@ wb_model_desc grid_vtk_model() {
   return wb::sdk::analysis_model<GridVtk>("grid_vtk", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <unordered_map>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -190,4 +190,4 @@ wb_model_desc lacey_mixing_model() {
   return wb::sdk::analysis_model<LaceyMixing>("lacey_mixing", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -1,11 +1,11 @@
 // mass_flux: time-averaged particle mass flux eps_s rho_p v_bar per cell and as lateral
 // profiles at chosen heights (Tang et al. 2017, Eq. 25 of Sec. 3.4.3; Fig. 15, 16, 21, 22).
-#include "particle_fields.hpp"
+#include "time_average.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -37,41 +37,40 @@ const wb_param kParams[] = {
     average_start_param(),
 };
 
-class MassFlux {
+// time sums per cell: particle volume, m vx, m vy, m vz
+class MassFlux : public TimeAverage {
  public:
   MassFlux(const wb::sdk::Params &p, const wb_host *host)
-      : host_(host),
-        cells_(cells_param("mass_flux", p)),
-        heights_(numbers_param("mass_flux", p, "heights")),
-        average_start_(p.number("average_start")),
-        acc_(cells_[0] * cells_[1] * cells_[2] * kSlots, 0.0) {}
+      : MassFlux(p, host, cells_param("mass_flux", p)) {}
 
   const char *analyze(const wb_state_view &v) {
     const SampleGrid g(cells_, v.domain_lo, v.domain_hi);
-    if (!v.final_call && v.time >= average_start_ - 0.5 * v.dt) sample(v, g);
+    if (!v.final_call && in_window(v)) sample(v, g);
     if (v.final_call) write(g);
-    observables_ = observables(g);
-    return observables_.c_str();
+    return publish(observables(g));
   }
 
   std::string save_state() const {
     StateOut o(kTag);
-    o.u64(samples_);
-    o.vec(acc_);
+    save_samples(o);
+    save_sums(o);
     return o.take();
   }
   void load_state(const std::string &s) {
     StateIn in(s, kTag);
-    samples_ = in.u64();
-    in.vec(acc_, acc_.size(), "accumulator");
+    load_samples(in);
+    load_sums(in, "accumulator");
     in.done();
   }
-  std::string wb_state_buffer_;
 
  private:
   static constexpr const char *kTag = "mass_flux/1";
-  // per cell, summed over samples: particle volume, m vx, m vy, m vz
   static constexpr size_t kSlots = 4;
+
+  MassFlux(const wb::sdk::Params &p, const wb_host *host, const std::array<size_t, 3> &cells)
+      : TimeAverage(p, host, cells[0] * cells[1] * cells[2], kSlots),
+        cells_(cells),
+        heights_(numbers_param("mass_flux", p, "heights")) {}
 
   void sample(const wb_state_view &v, const SampleGrid &g) {
     const char *m = "mass_flux";
@@ -81,17 +80,16 @@ class MassFlux {
     for (size_t k = 0; k < v.n; ++k) {
       const size_t c = g.cell(v.x[k], v.y[k], v.z[k]);
       if (c == SampleGrid::kOutside) continue;
-      double *a = &acc_[c * kSlots];
+      double *a = sums(c);
       a[0] += sphere_volume(v.radius[k]);
       a[1] += v.mass[k] * v.vx[k], a[2] += v.mass[k] * v.vy[k], a[3] += v.mass[k] * v.vz[k];
     }
-    ++samples_;
+    count_sample();
   }
 
   // time-averaged value of slot s in cell c, per cell volume (eps_s or flux)
   double avg(const SampleGrid &g, size_t c, size_t s) const {
-    return samples_ ? acc_[c * kSlots + s] / (g.cell_volume() * static_cast<double>(samples_))
-                    : NAN;
+    return samples() ? sums(c)[s] / (g.cell_volume() * static_cast<double>(samples())) : NAN;
   }
 
   void write(const SampleGrid &g) const {
@@ -119,7 +117,7 @@ class MassFlux {
         prof += csv_row({h, g.centre(0, ix), fx * inv, fz * inv, eps * inv});
       }
     }
-    wb::sdk::Host h(host_);
+    const wb::sdk::Host h = host();
     h.write_file("mass_flux_cells.csv", cells);
     h.write_file("mass_flux_profile.csv", prof);
   }
@@ -129,7 +127,7 @@ class MassFlux {
     for (double h : heights_) {
       const size_t iz = g.layer(h);
       nlohmann::json e = {{"height", h}};
-      if (iz == SampleGrid::kOutside || samples_ == 0) {
+      if (iz == SampleGrid::kOutside || samples() == 0) {
         e["up_flow"] = e["down_flow"] = e["net_flow"] = nullptr;
       } else {
         double up = 0, down = 0;
@@ -143,16 +141,11 @@ class MassFlux {
       }
       prof.push_back(e);
     }
-    return nlohmann::json{{"samples", samples_}, {"profiles", prof}}.dump();
+    return nlohmann::json{{"samples", samples()}, {"profiles", prof}}.dump();
   }
 
-  const wb_host *host_;
   std::array<size_t, 3> cells_;
   std::vector<double> heights_;
-  double average_start_;
-  std::vector<double> acc_;
-  uint64_t samples_ = 0;
-  std::string observables_;
 };
 
 }  // namespace
@@ -161,4 +154,4 @@ wb_model_desc mass_flux_model() {
   return wb::sdk::analysis_model<MassFlux>("mass_flux", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 
 SampleGrid::SampleGrid(const std::array<size_t, 3> &cells, const double *dom_lo,
                        const double *dom_hi)
@@ -194,4 +194,4 @@ std::string rectilinear_grid(const SampleGrid &g, double time,
   return x;
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

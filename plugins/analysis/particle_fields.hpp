@@ -1,7 +1,8 @@
 // Shared parts of the particle-based diagnostics (velocity_profiles, mass_flux,
 // granular_temperature, lacey_mixing, bed_height, circulation_rate, collisions):
 // the sampling grid over the domain box, the solids-fraction profile and the bed height
-// taken from it, CSV rows, the averaging window, and checkpoint state buffers.
+// taken from it, CSV rows, the average_start parameter (the window itself: TimeAverage,
+// time_average.hpp), and checkpoint state buffers.
 //
 // Conventions: z is the vertical (heights are z values, gravity along -z), x the lateral
 // direction across the bed width, y the depth. A particle belongs wholly to the cell
@@ -20,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 
 inline double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
@@ -147,4 +148,4 @@ struct CellArray {
 };
 std::string rectilinear_grid(const SampleGrid &g, double time, const std::vector<CellArray> &arrays);
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -1,52 +1,53 @@
-// The analysis plugin family: writers (vtk, trajectory) and diagnostics (energy, timing).
-#include "analysis.hpp"
+// wetbed_analysis: the analysis family (writers and diagnostics). Each model's source
+// file (NAME.cpp, found by the CMake glob) defines its descriptor, `NAME_model()`; this
+// file declares them and lists them in the order `wetbed plugins` shows.
+#include <wetbed/plugin_sdk.hpp>
 
-#include <cstdio>
+namespace wb::analysis {
 
-namespace wetbed::analysis {
-
-std::string fmt_g17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-void check_relative(const char *model, const char *param, const std::string &path) {
-  bool bad = path.empty() || path.front() == '/';
-  for (size_t pos = 0; !bad && pos <= path.size();) {
-    const size_t next = path.find('/', pos);
-    const size_t end = next == std::string::npos ? path.size() : next;
-    if (path.compare(pos, end - pos, "..") == 0 && end - pos == 2) bad = true;
-    pos = end + 1;
-  }
-  if (bad)
-    throw wb::sdk::Failure(std::string(model) + ": parameter '" + param + "' = '" + path +
-                           "' must be a relative path below the output folder (no '/' at "
-                           "the start, no '..')");
-}
-
-}  // namespace wetbed::analysis
+// writers
+wb_model_desc vtk_model();
+wb_model_desc trajectory_model();
+// particle diagnostics
+wb_model_desc energy_model();
+wb_model_desc timing_model();
+wb_model_desc velocity_profiles_model();
+wb_model_desc mass_flux_model();
+wb_model_desc granular_temperature_model();
+wb_model_desc lacey_mixing_model();
+wb_model_desc bed_height_model();
+wb_model_desc circulation_rate_model();
+wb_model_desc collisions_model();
+// gas-dependent diagnostics (read the gas part of the state view)
+wb_model_desc pressure_drop_model();
+wb_model_desc spout_model();
+wb_model_desc grid_vtk_model();
+wb_model_desc forces_model();
+wb_model_desc bridges_model();
+wb_model_desc force_ratio_model();
 
 namespace {
 const wb_model_desc kModels[] = {
-    wetbed::analysis::vtk_model(),
-    wetbed::analysis::trajectory_model(),
-    wetbed::analysis::energy_model(),
-    wetbed::analysis::timing_model(),
-    wetbed::analysis::velocity_profiles_model(),
-    wetbed::analysis::mass_flux_model(),
-    wetbed::analysis::granular_temperature_model(),
-    wetbed::analysis::lacey_mixing_model(),
-    wetbed::analysis::bed_height_model(),
-    wetbed::analysis::circulation_rate_model(),
-    wetbed::analysis::collisions_model(),
-    wetbed::analysis::pressure_drop_model(),
-    wetbed::analysis::spout_model(),
-    wetbed::analysis::grid_vtk_model(),
-    wetbed::analysis::forces_model(),
-    wetbed::analysis::bridges_model(),
-    wetbed::analysis::force_ratio_model(),
+    vtk_model(),
+    trajectory_model(),
+    energy_model(),
+    timing_model(),
+    velocity_profiles_model(),
+    mass_flux_model(),
+    granular_temperature_model(),
+    lacey_mixing_model(),
+    bed_height_model(),
+    circulation_rate_model(),
+    collisions_model(),
+    pressure_drop_model(),
+    spout_model(),
+    grid_vtk_model(),
+    forces_model(),
+    bridges_model(),
+    force_ratio_model(),
 };
 }  // namespace
 
-WB_DEFINE_PLUGIN("analysis", kModels)
+}  // namespace wb::analysis
+
+WB_DEFINE_PLUGIN("analysis", wb::analysis::kModels)

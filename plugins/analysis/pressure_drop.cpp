@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -175,4 +175,4 @@ wb_model_desc pressure_drop_model() {
   return wb::sdk::analysis_model<PressureDrop>("pressure_drop", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 using cplx = std::complex<double>;
@@ -104,4 +104,4 @@ Spectrum power_spectrum(const std::vector<double> &x, double dt, size_t segments
   return s;
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

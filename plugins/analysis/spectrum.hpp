@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 
 // In-place discrete Fourier transform X_k = sum_n x_n exp(-2 pi i k n / N), any N >= 1.
 void dft(std::vector<std::complex<double>> &x);
@@ -27,4 +27,4 @@ struct Spectrum {
 //     sum w_n^2, averaged over the segments (less variance, coarser resolution 1/(L dt)).
 Spectrum power_spectrum(const std::vector<double> &x, double dt, size_t segments);
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

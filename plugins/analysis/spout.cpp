@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -190,4 +190,4 @@ class Spout {
 
 wb_model_desc spout_model() { return wb::sdk::analysis_model<Spout>("spout", "1.0.0", kDoc, kParams); }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -168,4 +168,4 @@ wb_model_desc timing_model() {
   return wb::sdk::analysis_model<Timing>("timing", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

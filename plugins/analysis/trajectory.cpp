@@ -8,7 +8,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -123,4 +123,4 @@ wb_model_desc trajectory_model() {
   return wb::sdk::analysis_model<Trajectory>("trajectory", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

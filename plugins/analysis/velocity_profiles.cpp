@@ -1,11 +1,11 @@
 // velocity_profiles: time-averaged vertical and lateral particle velocity across the bed
 // width at chosen heights (Tang et al. 2017, Fig. 7/8).
-#include "particle_fields.hpp"
+#include "time_average.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -34,41 +34,40 @@ const wb_param kParams[] = {
     average_start_param(),
 };
 
-class VelocityProfiles {
+// time sums per (height, bin) h * bins + b: count, sum vz, sum vz^2, sum vx, sum vx^2
+class VelocityProfiles : public TimeAverage {
  public:
   VelocityProfiles(const wb::sdk::Params &p, const wb_host *host)
-      : host_(host),
-        heights_(numbers_param("velocity_profiles", p, "heights")),
-        band_(p.number("band")),
-        bins_(static_cast<size_t>(p.integer("bins"))),
-        average_start_(p.number("average_start")),
-        acc_(heights_.size() * bins_ * kSlots, 0.0) {}
+      : VelocityProfiles(p, host, numbers_param("velocity_profiles", p, "heights")) {}
 
   const char *analyze(const wb_state_view &v) {
-    if (!v.final_call && v.time >= average_start_ - 0.5 * v.dt) sample(v);
+    if (!v.final_call && in_window(v)) sample(v);
     if (v.final_call) write(v);
-    observables_ = observables();
-    return observables_.c_str();
+    return publish(observables());
   }
 
   std::string save_state() const {
     StateOut o(kTag);
-    o.u64(samples_);
-    o.vec(acc_);
+    save_samples(o);
+    save_sums(o);
     return o.take();
   }
   void load_state(const std::string &s) {
     StateIn in(s, kTag);
-    samples_ = in.u64();
-    in.vec(acc_, acc_.size(), "accumulator");
+    load_samples(in);
+    load_sums(in, "accumulator");
     in.done();
   }
-  std::string wb_state_buffer_;
 
  private:
   static constexpr const char *kTag = "velocity_profiles/1";
-  // per (height, bin): count, sum vz, sum vz^2, sum vx, sum vx^2
   static constexpr size_t kSlots = 5;
+
+  VelocityProfiles(const wb::sdk::Params &p, const wb_host *host, std::vector<double> heights)
+      : TimeAverage(p, host, heights.size() * static_cast<size_t>(p.integer("bins")), kSlots),
+        heights_(std::move(heights)),
+        band_(p.number("band")),
+        bins_(static_cast<size_t>(p.integer("bins"))) {}
 
   void sample(const wb_state_view &v) {
     const char *m = "velocity_profiles";
@@ -82,13 +81,13 @@ class VelocityProfiles {
       const size_t b = std::min(static_cast<size_t>(f), bins_ - 1);
       for (size_t h = 0; h < heights_.size(); ++h) {
         if (std::abs(v.z[k] - heights_[h]) > half) continue;
-        double *a = &acc_[(h * bins_ + b) * kSlots];
+        double *a = sums(h * bins_ + b);
         a[0] += 1;
         a[1] += v.vz[k], a[2] += v.vz[k] * v.vz[k];
         a[3] += v.vx[k], a[4] += v.vx[k] * v.vx[k];
       }
     }
-    ++samples_;
+    count_sample();
   }
 
   static double mean(const double *a, int s) { return a[0] > 0 ? a[s] / a[0] : NAN; }
@@ -105,11 +104,11 @@ class VelocityProfiles {
         "height [m],x [m],vz_mean [m/s],vz_std [m/s],vx_mean [m/s],vx_std [m/s],samples [1]\n";
     for (size_t h = 0; h < heights_.size(); ++h)
       for (size_t b = 0; b < bins_; ++b) {
-        const double *a = &acc_[(h * bins_ + b) * kSlots];
+        const double *a = sums(h * bins_ + b);
         csv += csv_row({heights_[h], lo + (static_cast<double>(b) + 0.5) * dx,
                         mean(a, 1), stdev(a, 1), mean(a, 3), stdev(a, 3), a[0]});
       }
-    wb::sdk::Host(host_).write_file("velocity_profiles_profile.csv", csv);
+    host().write_file("velocity_profiles_profile.csv", csv);
   }
 
   std::string observables() const {
@@ -117,7 +116,7 @@ class VelocityProfiles {
     for (size_t h = 0; h < heights_.size(); ++h) {
       double vmax = -HUGE_VAL, vmin = HUGE_VAL, n = 0;
       for (size_t b = 0; b < bins_; ++b) {
-        const double *a = &acc_[(h * bins_ + b) * kSlots];
+        const double *a = sums(h * bins_ + b);
         n += a[0];
         if (a[0] > 0) vmax = std::max(vmax, mean(a, 1)), vmin = std::min(vmin, mean(a, 1));
       }
@@ -126,17 +125,12 @@ class VelocityProfiles {
       e["vz_min"] = n > 0 ? nlohmann::json(vmin) : nlohmann::json();
       prof.push_back(e);
     }
-    return nlohmann::json{{"samples", samples_}, {"profiles", prof}}.dump();
+    return nlohmann::json{{"samples", samples()}, {"profiles", prof}}.dump();
   }
 
-  const wb_host *host_;
   std::vector<double> heights_;
   double band_;
   size_t bins_;
-  double average_start_;
-  std::vector<double> acc_;
-  uint64_t samples_ = 0;
-  std::string observables_;
 };
 
 }  // namespace
@@ -145,4 +139,4 @@ wb_model_desc velocity_profiles_model() {
   return wb::sdk::analysis_model<VelocityProfiles>("velocity_profiles", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 namespace {
 
 const char kDoc[] =
@@ -174,4 +174,4 @@ wb_model_desc vtk_model() {
   return wb::sdk::analysis_model<VtkWriter>("vtk", "1.0.0", kDoc, kParams);
 }
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

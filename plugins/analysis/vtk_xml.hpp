@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-namespace wetbed::analysis {
+namespace wb::analysis {
 
 constexpr const char *kByteOrder =
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
@@ -38,4 +38,4 @@ class AppendedBlock {
   std::string blob_;
 };
 
-}  // namespace wetbed::analysis
+}  // namespace wb::analysis

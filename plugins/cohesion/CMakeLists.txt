@@ -1,5 +1,5 @@
-# Liquid-bridge (capillary + viscous lubrication) laws: one header per capillary law, the
-# shared per-pair machinery in bridge_pair.hpp, the tables in plugin.cpp.
+# Liquid-bridge (capillary + viscous lubrication) laws: one header per capillary law with
+# its descriptor, the shared per-pair machinery in bridge_pair.hpp, the list in plugin.cpp.
 wetbed_add_plugin(wetbed_cohesion SOURCES plugin.cpp)
 # The bridge loop vectorises only when the compiler may evaluate both sides of a select
 # and call no libm for sqrt: no errno from sqrt (a NaN result is what the finiteness

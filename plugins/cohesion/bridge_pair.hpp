@@ -192,12 +192,6 @@ class BridgeModel {
     return HUGE_VAL;
   }
 
-  // For eval and tests: the capillary force (N, attractive positive) of one pair.
-  double capillary(const BridgeShape &s, double gap, double V) const {
-    return law_.force(s, std::max(gap, bp_.min_gap), V);
-  }
-  const BridgeParams &params() const { return bp_; }
-
  private:
   // Per chunk of the batch: (1) the rupture distance of every bridge (vectorised); (2)
   // the inputs of the bridges that act this step (gap not beyond S_c) compacted into

@@ -54,11 +54,6 @@ WB_BRIDGE_INLINE SinCos sin_cos_filling_angle(double a, double x) {  // x = a^2
   return {a * sp, cp};
 }
 
-// The meniscus (Laplace-pressure) term: 2 pi R gamma cos(theta) / (1 + S/(2d)).
-inline double rabinovich_first_term(const BridgeParams &bp, double R, double S, double d) {
-  return 2.0 * kPi * R * bp.gamma * bp.cos_theta / (1.0 + S / (2.0 * d));
-}
-
 // rabinovich: F = 2 pi R gamma cos(theta)/(1 + S/(2d)) + 2 pi gamma R_s sin(a) sin(theta + a)
 // R = 2 r_eff (Derjaguin radius), d from Meniscus, a the half-filling angle on the
 // smaller sphere R_s: the wetted radius is rho^2 = 4 r_eff d = 2 R d (the gap profile

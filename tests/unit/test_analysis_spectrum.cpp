@@ -31,7 +31,7 @@ TEST(AnalysisSpectrum, FftEqualsTheDirectSumForEveryLength) {
     for (size_t j = 0; j < n; ++j) x[j] = cplx(std::sin(0.37 * static_cast<double>(j * j)) + 0.1 * static_cast<double>(j % 5), std::cos(1.3 * static_cast<double>(j)));
     const std::vector<cplx> want = direct_dft(x);
     std::vector<cplx> got = x;
-    wetbed::analysis::dft(got);
+    wb::analysis::dft(got);
     double scale = 0;
     for (const cplx &w : want) scale = std::max(scale, std::abs(w));
     for (size_t k = 0; k < n; ++k) ASSERT_LT(std::abs(got[k] - want[k]), 1e-10 * std::max(scale, 1.0)) << "N = " << n << " k = " << k;
@@ -48,7 +48,7 @@ TEST(AnalysisSpectrum, PeriodogramSumsToTheVariance) {
     for (double v : x) var += (v - mean) * (v - mean);
     var /= static_cast<double>(n);
     const double dt = 0.01;
-    const auto s = wetbed::analysis::power_spectrum(x, dt, 1);
+    const auto s = wb::analysis::power_spectrum(x, dt, 1);
     EXPECT_DOUBLE_EQ(s.resolution, 1 / (static_cast<double>(n) * dt));
     double sum = 0;
     for (double p : s.psd) sum += p * s.resolution;
