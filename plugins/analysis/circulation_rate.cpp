@@ -35,7 +35,8 @@ const wb_param kParams[] = {
     average_start_param(),
 };
 
-// one bin of time sums: rate, bed_height, eps_s_bulk, f_neg, v_neg (the observables are their means)
+// one bin of time sums: rate, bed_height, eps_s_bulk, f_neg, v_neg (the observables are
+// their means)
 class CirculationRate : public TimeAverage {
  public:
   CirculationRate(const wb::sdk::Params &p, const wb_host *host)
@@ -103,7 +104,8 @@ class CirculationRate : public TimeAverage {
     nlohmann::json o = {{"samples", samples()}};
     const char *names[5] = {"rate", "bed_height", "eps_s_bulk", "f_neg", "v_neg"};
     for (size_t q = 0; q < 5; ++q)
-      o[names[q]] = samples() ? nlohmann::json(sums(0)[q] / static_cast<double>(samples())) : nlohmann::json();
+      o[names[q]] =
+          samples() ? nlohmann::json(sums(0)[q] / static_cast<double>(samples())) : nlohmann::json();
     return o.dump();
   }
 

@@ -29,7 +29,8 @@ const wb_param kParams[] = {
     average_start_param(),
 };
 
-// one bin of time sums: share_particle, share_wall, share_any, coordination (the observables are their means)
+// one bin of time sums: share_particle, share_wall, share_any, coordination (the
+// observables are their means)
 class Collisions : public TimeAverage {
  public:
   Collisions(const wb::sdk::Params &p, const wb_host *host)
@@ -99,7 +100,8 @@ class Collisions : public TimeAverage {
     nlohmann::json o = {{"samples", samples()}};
     const char *names[4] = {"share_particle", "share_wall", "share_any", "coordination"};
     for (size_t q = 0; q < 4; ++q)
-      o[names[q]] = samples() ? nlohmann::json(sums(0)[q] / static_cast<double>(samples())) : nlohmann::json();
+      o[names[q]] =
+          samples() ? nlohmann::json(sums(0)[q] / static_cast<double>(samples())) : nlohmann::json();
     return o.dump();
   }
 
