@@ -155,7 +155,7 @@ inline constexpr wb_param kLinearSpringDashpotWetParams[] = {
                     true),
     wb::sdk::number("critical_stokes", "1", 0, HUGE_VAL, "10",
                     "St_c of e_wet = e_dry exp(-St_c/St): of order 10, below which wet pairs "
-                    "hardly rebound (closures.md)"),
+                    "hardly rebound (docs/closures.md)"),
 };
 
 inline constexpr wb_model_desc kLinearSpringDashpotWetModel =
