@@ -93,28 +93,49 @@ class Simulation {
   std::uint64_t bridges_ruptured() const { return bridges_ruptured_; }
 
  private:
-  struct ThreadScratch;
+  struct ThreadScratch;  // engine/scratch.hpp
+  // construction steps (setup.cpp)
+  void setup_walls();
+  void setup_stages(const wb_host *host);
+  double fill_films();
+  double bridge_reach(double range, double rmin, double rmax, double film_max) const;
+  void build_first_list();
+  void setup_ranges();
+  // velocity Verlet (integrate.cpp)
+  void kick_and_drift();
+  double closing_kick();
+  // force evaluation (forces.cpp)
   void compute_forces();
+  void reset_scratch();
+  void reduce_range_buffers();
+  void record_pair_timers();
+  void collect_view_pairs();
+  void apply_body_forces();
+  void check_finite();
+  void check_batch_finite(const ThreadScratch &S, std::size_t k, const PairStage &st, bool walls) const;
+  void diagnose_non_finite();
+  // the pair pass (pair_pass.hpp/.cpp); kStride: the pair-history stride as a constant
+  // (0: hist_stride_ at run time)
   void pair_pass(bool walls, bool diagnose);
-  // kStride: the pair-history stride as a constant (0: hist_stride_ at run time)
   template <bool walls, bool roll, bool wet, std::size_t kStride>
   void pair_pass_t(bool diagnose);
-  // liquid bridges
+  template <bool walls, bool roll, bool wet, std::size_t kStride>
+  class PairPass;
+  // liquid bridges (bridges.cpp)
   void apply_bridge_events(bool walls);
   void release_bridges_before_build(const std::vector<std::uint32_t> *kept);
   void rupture_bridge(std::uint32_t a, std::uint32_t b, bool wall, double volume);
   double form_bridge(std::uint32_t a, std::uint32_t b, bool wall);
   double film0(std::uint32_t a) const { return liquid_.initial_film(p_.radius[a], static_cast<std::size_t>(p_.set[a])); }
+  // the state view and analysis (state_view.cpp)
   void fill_force_split();
-  void check_finite();
-  void check_batch_finite(const ThreadScratch &S, std::size_t k, const PairStage &st, bool walls) const;
-  void diagnose_non_finite();
   void run_analysis(bool final_call);
+  wb_state_view make_view(bool final_call);
+  // neighbour-list upkeep (rebuild.cpp)
   bool remove_outlet_crossings(std::vector<std::uint32_t> &order);
   void rebuild_if_needed();
-  wb_state_view make_view(bool final_call);
-  void check_time_step();
-  void write_checkpoint();
+  void check_time_step();  // time_step.cpp
+  void write_checkpoint();  // simulation_state.cpp
 
   const Scene &scene_;
   OutputDir *out_;
