@@ -64,6 +64,119 @@ bool clear_of_walls(const std::vector<PlaneWall> &walls, double x, double y, dou
 // Uniform double in [0, 1) from 53 random bits: identical on every platform.
 double unit(std::mt19937_64 &rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
+// One particle set's insertion: the set, its material radius, index and error location,
+// with the shared id counter and overlap grid.
+struct SetInsertion {
+  const ParticleSet &set;
+  const Material &mat;
+  const std::vector<PlaneWall> &walls;
+  ParticleStore &p;
+  OverlapGrid &grid;
+  std::uint64_t &next_id;
+  double r;
+  std::int32_t pset;
+  std::string where;
+
+  void place(double x, double y, double z, double rad) {
+    p.add(x, y, z, rad, mat.density, next_id++, pset);
+    const auto k = static_cast<std::uint32_t>(p.size() - 1);
+    p.vx[k] = set.velocity[0];
+    p.vy[k] = set.velocity[1];
+    p.vz[k] = set.velocity[2];
+    grid.add(p, k);
+  }
+
+  // insert "list": the given positions (and velocities), unchecked
+  void list() {
+    for (std::size_t k = 0; k < set.positions.size(); ++k) {
+      const double rad = set.diameters.empty() ? r : 0.5 * set.diameters[k];
+      const Vec3 &q = set.positions[k];
+      p.add(q[0], q[1], q[2], rad, mat.density, next_id++, pset);
+      const std::size_t i = p.size() - 1;
+      if (!set.velocities.empty()) {
+        p.vx[i] = set.velocities[k][0];
+        p.vy[i] = set.velocities[k][1];
+        p.vz[i] = set.velocities[k][2];
+      }
+      if (!set.angular_velocities.empty()) {
+        p.wx[i] = set.angular_velocities[k][0];
+        p.wy[i] = set.angular_velocities[k][1];
+        p.wz[i] = set.angular_velocities[k][2];
+      }
+      grid.add(p, static_cast<std::uint32_t>(i));
+    }
+  }
+
+  // insert "lattice": the free sites of a cubic lattice in the region, optionally jittered
+  void lattice() {
+    const double sp = set.spacing > 0 ? set.spacing : mat.diameter * 1.0001;
+    std::mt19937_64 rng(set.seed);
+    std::size_t placed = 0;
+    const std::size_t want = set.count;
+    const Region &g = set.region;
+    const double j = set.jitter;
+    // integer site indices (an accumulated x += sp could lose the last site); the
+    // count per axis is floor((extent - d - 2 jitter) / spacing) + 1, as validated
+    auto sites = [&](int d) {
+      const double room = g.hi[static_cast<std::size_t>(d)] - g.lo[static_cast<std::size_t>(d)] - 2 * r - 2 * j;
+      return room < 0 ? 0L : static_cast<long>(std::floor(room / sp + 1e-9)) + 1;
+    };
+    const long nx = sites(0), ny = sites(1), nz = sites(2);
+    for (long iz = 0; iz < nz && (want == 0 || placed < want); ++iz)
+      for (long iy = 0; iy < ny && (want == 0 || placed < want); ++iy)
+        for (long ix = 0; ix < nx && (want == 0 || placed < want); ++ix) {
+          double px = g.lo[0] + r + j + static_cast<double>(ix) * sp;
+          double py = g.lo[1] + r + j + static_cast<double>(iy) * sp;
+          double pz = g.lo[2] + r + j + static_cast<double>(iz) * sp;
+          if (j > 0) {
+            px += j * (2 * unit(rng) - 1);
+            py += j * (2 * unit(rng) - 1);
+            pz += j * (2 * unit(rng) - 1);
+          }
+          if (!clear_of_walls(walls, px, py, pz, r) || grid.overlaps(p, px, py, pz, r)) continue;
+          place(px, py, pz, r);
+          ++placed;
+        }
+    if (want && placed < want)
+      throw InputError({Issue{where + ".count", std::to_string(want),
+                              "only " + std::to_string(placed) +
+                                  " lattice sites are free in the region at spacing " +
+                                  std::to_string(sp) + " m; lower count, spacing or enlarge the region"}});
+  }
+
+  // insert "random_pack": random sequential addition in the region
+  void random_pack() {
+    std::mt19937_64 rng(set.seed);
+    const Region &g = set.region;
+    double lo[3], span[3];
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = g.lo[d] + r;
+      span[d] = g.hi[d] - g.lo[d] - 2 * r;
+    }
+    if (set.count > 0 && (span[0] <= 0 || span[1] <= 0 || span[2] <= 0))
+      throw InputError({Issue{where + ".region", "", "region is narrower than one particle diameter"}});
+    // Random sequential addition: jams near solids fraction 0.38 (0.3 is comfortable).
+    const std::uint64_t budget = 2000 + 500 * static_cast<std::uint64_t>(set.count);
+    std::uint64_t tries = 0;
+    std::size_t placed = 0;
+    while (placed < set.count && tries < budget) {
+      ++tries;
+      const double x = lo[0] + span[0] * unit(rng), y = lo[1] + span[1] * unit(rng),
+                   z = lo[2] + span[2] * unit(rng);
+      if (!clear_of_walls(walls, x, y, z, r) || grid.overlaps(p, x, y, z, r)) continue;
+      place(x, y, z, r);
+      ++placed;
+    }
+    if (placed < set.count)
+      throw InputError({Issue{where + ".count", std::to_string(set.count),
+                              "placed only " + std::to_string(placed) + " of " +
+                                  std::to_string(set.count) + " particles without overlap after " +
+                                  std::to_string(tries) +
+                                  " attempts (random packing jams near solids fraction 0.38): "
+                                  "enlarge the region, lower the count, or use insert 'lattice'"}});
+  }
+};
+
 }  // namespace
 
 void insert_particles(const Scene &scene, const std::vector<PlaneWall> &walls,
@@ -79,105 +192,12 @@ void insert_particles(const Scene &scene, const std::vector<PlaneWall> &walls,
   for (std::size_t s = 0; s < scene.particles.size(); ++s) {
     const ParticleSet &set = scene.particles[s];
     const Material &mat = material_of(scene, set.material);
-    const double r = 0.5 * mat.diameter;
-    const auto pset = static_cast<std::int32_t>(s);
-    const std::string where = "particles[" + std::to_string(s) + "]";
-    auto place = [&](double x, double y, double z, double rad) {
-      p.add(x, y, z, rad, mat.density, next_id++, pset);
-      const auto k = static_cast<std::uint32_t>(p.size() - 1);
-      p.vx[k] = set.velocity[0];
-      p.vy[k] = set.velocity[1];
-      p.vz[k] = set.velocity[2];
-      grid.add(p, k);
-    };
+    SetInsertion ins{set, mat, walls, p, grid, next_id, 0.5 * mat.diameter, static_cast<std::int32_t>(s),
+                     "particles[" + std::to_string(s) + "]"};
     switch (set.insert) {
-      case ParticleSet::Insert::List: {
-        for (std::size_t k = 0; k < set.positions.size(); ++k) {
-          const double rad = set.diameters.empty() ? r : 0.5 * set.diameters[k];
-          const Vec3 &q = set.positions[k];
-          p.add(q[0], q[1], q[2], rad, mat.density, next_id++, pset);
-          const std::size_t i = p.size() - 1;
-          if (!set.velocities.empty()) {
-            p.vx[i] = set.velocities[k][0];
-            p.vy[i] = set.velocities[k][1];
-            p.vz[i] = set.velocities[k][2];
-          }
-          if (!set.angular_velocities.empty()) {
-            p.wx[i] = set.angular_velocities[k][0];
-            p.wy[i] = set.angular_velocities[k][1];
-            p.wz[i] = set.angular_velocities[k][2];
-          }
-          grid.add(p, static_cast<std::uint32_t>(i));
-        }
-        break;
-      }
-      case ParticleSet::Insert::Lattice: {
-        const double sp = set.spacing > 0 ? set.spacing : mat.diameter * 1.0001;
-        std::mt19937_64 rng(set.seed);
-        std::size_t placed = 0;
-        const std::size_t want = set.count;
-        const Region &g = set.region;
-        const double j = set.jitter;
-        // integer site indices (an accumulated x += sp could lose the last site); the
-        // count per axis is floor((extent - d - 2 jitter) / spacing) + 1, as validated
-        auto sites = [&](int d) {
-          const double room = g.hi[static_cast<std::size_t>(d)] - g.lo[static_cast<std::size_t>(d)] - 2 * r - 2 * j;
-          return room < 0 ? 0L : static_cast<long>(std::floor(room / sp + 1e-9)) + 1;
-        };
-        const long nx = sites(0), ny = sites(1), nz = sites(2);
-        for (long iz = 0; iz < nz && (want == 0 || placed < want); ++iz)
-          for (long iy = 0; iy < ny && (want == 0 || placed < want); ++iy)
-            for (long ix = 0; ix < nx && (want == 0 || placed < want); ++ix) {
-              double px = g.lo[0] + r + j + static_cast<double>(ix) * sp;
-              double py = g.lo[1] + r + j + static_cast<double>(iy) * sp;
-              double pz = g.lo[2] + r + j + static_cast<double>(iz) * sp;
-              if (j > 0) {
-                px += j * (2 * unit(rng) - 1);
-                py += j * (2 * unit(rng) - 1);
-                pz += j * (2 * unit(rng) - 1);
-              }
-              if (!clear_of_walls(walls, px, py, pz, r) || grid.overlaps(p, px, py, pz, r)) continue;
-              place(px, py, pz, r);
-              ++placed;
-            }
-        if (want && placed < want)
-          throw InputError({Issue{where + ".count", std::to_string(want),
-                                  "only " + std::to_string(placed) +
-                                      " lattice sites are free in the region at spacing " +
-                                      std::to_string(sp) + " m; lower count, spacing or enlarge the region"}});
-        break;
-      }
-      case ParticleSet::Insert::RandomPack: {
-        std::mt19937_64 rng(set.seed);
-        const Region &g = set.region;
-        double lo[3], span[3];
-        for (int d = 0; d < 3; ++d) {
-          lo[d] = g.lo[d] + r;
-          span[d] = g.hi[d] - g.lo[d] - 2 * r;
-        }
-        if (set.count > 0 && (span[0] <= 0 || span[1] <= 0 || span[2] <= 0))
-          throw InputError({Issue{where + ".region", "", "region is narrower than one particle diameter"}});
-        // Random sequential addition: jams near solids fraction 0.38 (0.3 is comfortable).
-        const std::uint64_t budget = 2000 + 500 * static_cast<std::uint64_t>(set.count);
-        std::uint64_t tries = 0;
-        std::size_t placed = 0;
-        while (placed < set.count && tries < budget) {
-          ++tries;
-          const double x = lo[0] + span[0] * unit(rng), y = lo[1] + span[1] * unit(rng),
-                       z = lo[2] + span[2] * unit(rng);
-          if (!clear_of_walls(walls, x, y, z, r) || grid.overlaps(p, x, y, z, r)) continue;
-          place(x, y, z, r);
-          ++placed;
-        }
-        if (placed < set.count)
-          throw InputError({Issue{where + ".count", std::to_string(set.count),
-                                  "placed only " + std::to_string(placed) + " of " +
-                                      std::to_string(set.count) + " particles without overlap after " +
-                                      std::to_string(tries) +
-                                      " attempts (random packing jams near solids fraction 0.38): "
-                                      "enlarge the region, lower the count, or use insert 'lattice'"}});
-        break;
-      }
+      case ParticleSet::Insert::List: ins.list(); break;
+      case ParticleSet::Insert::Lattice: ins.lattice(); break;
+      case ParticleSet::Insert::RandomPack: ins.random_pack(); break;
     }
   }
 }

@@ -95,6 +95,15 @@ void carry_row(const PairRows &old, std::size_t old_row, const std::uint32_t *ol
 }
 }  // namespace
 
+namespace {
+constexpr std::uint32_t kGone = ~0u;  // new_of_old: the particle left (outlet)
+
+// Rows [first, second) of thread t of nt: the build's static partition.
+std::pair<std::size_t, std::size_t> thread_rows(std::size_t n, int t, int nt) {
+  return {n * t / nt, n * (t + 1) / nt};
+}
+}  // namespace
+
 void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &walls,
                           const std::vector<std::uint32_t> *order) {
   const std::size_t n = p.size();
@@ -103,21 +112,17 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
   // the storage of the list before it
   std::swap(pp_, old_pp_);
   std::swap(pw_, old_pw_);
-  PairRows &old_pp = old_pp_, &old_pw = old_pw_;
   const std::uint32_t *old_of_new = order ? order->data() : nullptr;
   // Without a reorder, an old list built for fewer particles is simply absent.
-  const bool have_old = !old_pp.row.empty();
-
-  const double skin = s_.skin, range = s_.wet ? s_.near_range : s_.range;
+  const bool have_old = !old_pp_.row.empty();
   // wet: old bridged pairs are kept; their partners are found through new_of_old
   const bool keep_bridges = s_.wet && have_old;
   std::vector<std::uint32_t> new_of_old;
-  constexpr std::uint32_t kGone = ~0u;
   if (keep_bridges && old_of_new) {
-    new_of_old.assign(old_pp.row.size() - 1, kGone);
+    new_of_old.assign(old_pp_.row.size() - 1, kGone);
     for (std::size_t k = 0; k < n; ++k) new_of_old[old_of_new[k]] = static_cast<std::uint32_t>(k);
   }
-  const std::size_t bslot = s_.bridge_slot;
+  const ScanInput in{old_of_new, new_of_old.data(), keep_bridges};
   // small systems: one thread (waking a team costs more than the build)
   const int nt = n >= 8192 ? omp_get_max_threads() : 1;
   // per-thread output kept across builds: no regrowth of the partner lists each time
@@ -126,121 +131,151 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
     twall_.resize(static_cast<std::size_t>(nt));
     tbuf_.resize(static_cast<std::size_t>(nt));
   }
-  auto &tcol = tcol_;
-  auto &twall = twall_;
-  std::vector<std::uint32_t> &count = count_, &wcount = wcount_;
-  count.resize(n);
-  wcount.resize(n);
-  const auto ranges_n = [&](int t) {
-    return std::pair<std::size_t, std::size_t>{n * t / nt, n * (t + 1) / nt};
-  };
+  count_.resize(n);
+  wcount_.resize(n);
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    auto [b, e] = ranges_n(t);
+    auto [b, e] = thread_rows(n, t, nt);
     // moved into locals: the vector headers of neighbouring threads share a cache line,
     // and updating them in place on every row ping-pongs that line between cores
-    std::vector<std::uint32_t> cols = std::move(tcol[static_cast<std::size_t>(t)]);
-    std::vector<std::uint32_t> wcols = std::move(twall[static_cast<std::size_t>(t)]);
+    std::vector<std::uint32_t> cols = std::move(tcol_[static_cast<std::size_t>(t)]);
+    std::vector<std::uint32_t> wcols = std::move(twall_[static_cast<std::size_t>(t)]);
     std::vector<std::uint32_t> buf = std::move(tbuf_[static_cast<std::size_t>(t)]);
     cols.clear();
     wcols.clear();
-    for (std::size_t a = b; a < e; ++a) {
-      const std::uint32_t ca = cell_of_[a];
-      const int cx = static_cast<int>(ca % nc_[0]);
-      const int cy = static_cast<int>((ca / nc_[0]) % nc_[1]);
-      const int cz = static_cast<int>(ca / (static_cast<std::uint32_t>(nc_[0]) * nc_[1]));
-      const double xa = p.x[a], ya = p.y[a], za = p.z[a], ra = p.radius[a];
-      const std::uint64_t ida = p.id[a];
-      const std::size_t before = cols.size();
-      // the 27 surrounding cells are 9 runs of 3 contiguous cells in cell order
-      std::uint32_t run_b[9], run_e[9];
-      int runs = 0;
-      std::size_t most = 0;
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int z = cz + dz;
-        if (z < 0 || z >= nc_[2]) continue;
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int y = cy + dy;
-          if (y < 0 || y >= nc_[1]) continue;
-          const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nc_[0] - 1);
-          const std::size_t c0 = (static_cast<std::size_t>(z) * nc_[1] + y) * nc_[0];
-          run_b[runs] = cell_start_[c0 + x0];
-          run_e[runs] = cell_start_[c0 + x1 + 1];
-          most += run_e[runs] - run_b[runs];
-          ++runs;
-        }
-      }
-      // Branch-free scan over the binned copies (sequential memory): a partner is kept
-      // when its id is larger (each pair once) and it is within the cutoff; both tests
-      // are coin flips for a branch predictor.
-      // the old row of this particle (wet: its bridges stay)
-      const std::size_t old_row = old_of_new ? old_of_new[a] : a;
-      const bool old_ok = keep_bridges && old_row + 1 < old_pp.row.size();
-      const std::uint32_t ob = old_ok ? old_pp.row[old_row] : 0, oe = old_ok ? old_pp.row[old_row + 1] : 0;
-      if (buf.size() < most + (oe - ob)) buf.resize(most + (oe - ob));
-      std::uint32_t *__restrict out = buf.data();
-      std::size_t k = 0;
-      for (int r = 0; r < runs; ++r) {
-        for (std::uint32_t q = run_b[r]; q < run_e[r]; ++q) {
-          const double dx = bx_[q] - xa, dy2 = by_[q] - ya, dz2 = bz_[q] - za;
-          const double cut = ra + br_[q] + range + skin;
-          out[k] = cell_items_[q];
-          k += (bid_[q] > ida) & (dx * dx + dy2 * dy2 + dz2 * dz2 < cut * cut);
-        }
-      }
-      // partners in index order: better locality in the pair loop
-      std::sort(out, out + k);
-      if (old_ok) {
-        // bridged partners beyond the near cutoff join them
-        const std::size_t k0 = k;
-        for (std::uint32_t q = ob; q < oe; ++q) {
-          if (!(old_pp.hist[static_cast<std::size_t>(q) * hs_pp_ + bslot] > 0)) continue;
-          const std::uint32_t c = old_of_new ? new_of_old[old_pp.col[q]] : old_pp.col[q];
-          if (c == kGone || c >= n) continue;  // left through an outlet (released before)
-          if (!std::binary_search(out, out + k0, c)) out[k++] = c;
-        }
-        if (k > k0) std::sort(out, out + k);
-      }
-      cols.insert(cols.end(), out, out + k);
-      count[a] = static_cast<std::uint32_t>(cols.size() - before);
-      const std::size_t wbefore = wcols.size();
-      for (std::size_t w = 0; w < walls.size(); ++w) {
-        const PlaneWall &pl = walls[w];
-        const double dist = (xa - pl.px) * pl.nx + (ya - pl.py) * pl.ny + (za - pl.pz) * pl.nz;
-        bool keep = dist - ra < range + skin;
-        if (!keep && keep_bridges && old_row + 1 < old_pw.row.size())
-          for (std::uint32_t q = old_pw.row[old_row]; q < old_pw.row[old_row + 1]; ++q)
-            keep |= old_pw.col[q] == w && old_pw.hist[static_cast<std::size_t>(q) * hs_pw_ + bslot] > 0;
-        if (keep) wcols.push_back(static_cast<std::uint32_t>(w));
-      }
-      wcount[a] = static_cast<std::uint32_t>(wcols.size() - wbefore);
-    }
-    tcol[static_cast<std::size_t>(t)] = std::move(cols);
-    twall[static_cast<std::size_t>(t)] = std::move(wcols);
+    scan_rows(p, walls, in, b, e, cols, wcols, buf);
+    tcol_[static_cast<std::size_t>(t)] = std::move(cols);
+    twall_[static_cast<std::size_t>(t)] = std::move(wcols);
     tbuf_[static_cast<std::size_t>(t)] = std::move(buf);
   }
-  // concatenate in thread order: deterministic
+  concatenate(n, nt);
+  fill_pair_constants(p, old_of_new, have_old && (hs_pp_ || hs_pw_), nt);
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+  ++builds_;
+}
+
+// The 27 cells around `cell` as 9 runs of 3 contiguous cells in cell order (fewer at the
+// box faces): [run_b, run_e) of cell_items_; `most` gets their particle count.
+int NeighbourList::cell_runs(std::uint32_t cell, std::uint32_t *run_b, std::uint32_t *run_e,
+                             std::size_t &most) const {
+  const int cx = static_cast<int>(cell % nc_[0]);
+  const int cy = static_cast<int>((cell / nc_[0]) % nc_[1]);
+  const int cz = static_cast<int>(cell / (static_cast<std::uint32_t>(nc_[0]) * nc_[1]));
+  int runs = 0;
+  most = 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    const int z = cz + dz;
+    if (z < 0 || z >= nc_[2]) continue;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int y = cy + dy;
+      if (y < 0 || y >= nc_[1]) continue;
+      const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nc_[0] - 1);
+      const std::size_t c0 = (static_cast<std::size_t>(z) * nc_[1] + y) * nc_[0];
+      run_b[runs] = cell_start_[c0 + x0];
+      run_e[runs] = cell_start_[c0 + x1 + 1];
+      most += run_e[runs] - run_b[runs];
+      ++runs;
+    }
+  }
+  return runs;
+}
+
+// The partners of rows [b, e): appended to cols / wcols row by row, counts into count_ /
+// wcount_. buf: the thread's scratch for one row's candidates.
+void NeighbourList::scan_rows(const ParticleStore &p, const std::vector<PlaneWall> &walls, const ScanInput &in,
+                              std::size_t b, std::size_t e, std::vector<std::uint32_t> &cols,
+                              std::vector<std::uint32_t> &wcols, std::vector<std::uint32_t> &buf) {
+  const PairRows &old_pp = old_pp_, &old_pw = old_pw_;
+  const std::uint32_t *old_of_new = in.old_of_new;
+  const bool keep_bridges = in.keep_bridges;
+  const double skin = s_.skin, range = s_.wet ? s_.near_range : s_.range;
+  const std::size_t bslot = s_.bridge_slot;
+  for (std::size_t a = b; a < e; ++a) {
+    const double xa = p.x[a], ya = p.y[a], za = p.z[a], ra = p.radius[a];
+    const std::uint64_t ida = p.id[a];
+    const std::size_t before = cols.size();
+    std::uint32_t run_b[9], run_e[9];
+    std::size_t most = 0;
+    const int runs = cell_runs(cell_of_[a], run_b, run_e, most);
+    // Branch-free scan over the binned copies (sequential memory): a partner is kept
+    // when its id is larger (each pair once) and it is within the cutoff; both tests
+    // are coin flips for a branch predictor.
+    // the old row of this particle (wet: its bridges stay)
+    const std::size_t old_row = old_of_new ? old_of_new[a] : a;
+    const bool old_ok = keep_bridges && old_row + 1 < old_pp.row.size();
+    const std::uint32_t ob = old_ok ? old_pp.row[old_row] : 0, oe = old_ok ? old_pp.row[old_row + 1] : 0;
+    if (buf.size() < most + (oe - ob)) buf.resize(most + (oe - ob));
+    std::uint32_t *__restrict out = buf.data();
+    std::size_t k = 0;
+    for (int r = 0; r < runs; ++r) {
+      for (std::uint32_t q = run_b[r]; q < run_e[r]; ++q) {
+        const double dx = bx_[q] - xa, dy2 = by_[q] - ya, dz2 = bz_[q] - za;
+        const double cut = ra + br_[q] + range + skin;
+        out[k] = cell_items_[q];
+        k += (bid_[q] > ida) & (dx * dx + dy2 * dy2 + dz2 * dz2 < cut * cut);
+      }
+    }
+    // partners in index order: better locality in the pair loop
+    std::sort(out, out + k);
+    if (old_ok) {
+      // bridged partners beyond the near cutoff join them
+      const std::size_t k0 = k;
+      for (std::uint32_t q = ob; q < oe; ++q) {
+        if (!(old_pp.hist[static_cast<std::size_t>(q) * hs_pp_ + bslot] > 0)) continue;
+        const std::uint32_t c = old_of_new ? in.new_of_old[old_pp.col[q]] : old_pp.col[q];
+        if (c == kGone || c >= p.size()) continue;  // left through an outlet (released before)
+        if (!std::binary_search(out, out + k0, c)) out[k++] = c;
+      }
+      if (k > k0) std::sort(out, out + k);
+    }
+    cols.insert(cols.end(), out, out + k);
+    count_[a] = static_cast<std::uint32_t>(cols.size() - before);
+    const std::size_t wbefore = wcols.size();
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const PlaneWall &pl = walls[w];
+      const double dist = (xa - pl.px) * pl.nx + (ya - pl.py) * pl.ny + (za - pl.pz) * pl.nz;
+      bool keep = dist - ra < range + skin;
+      if (!keep && keep_bridges && old_row + 1 < old_pw.row.size())
+        for (std::uint32_t q = old_pw.row[old_row]; q < old_pw.row[old_row + 1]; ++q)
+          keep |= old_pw.col[q] == w && old_pw.hist[static_cast<std::size_t>(q) * hs_pw_ + bslot] > 0;
+      if (keep) wcols.push_back(static_cast<std::uint32_t>(w));
+    }
+    wcount_[a] = static_cast<std::uint32_t>(wcols.size() - wbefore);
+  }
+}
+
+// The threads' partner lists, concatenated in thread order (deterministic), as the rows.
+void NeighbourList::concatenate(std::size_t n, int nt) {
   pp_.row.assign(n + 1, 0);
   pw_.row.assign(n + 1, 0);
   for (std::size_t a = 0; a < n; ++a) {
-    pp_.row[a + 1] = pp_.row[a] + count[a];
-    pw_.row[a + 1] = pw_.row[a] + wcount[a];
+    pp_.row[a + 1] = pp_.row[a] + count_[a];
+    pw_.row[a + 1] = pw_.row[a] + wcount_[a];
   }
   pp_.col.resize(pp_.row[n]);
   pw_.col.resize(pw_.row[n]);
   for (int t = 0; t < nt; ++t) {
-    const std::size_t first = ranges_n(t).first;
-    std::copy(tcol[static_cast<std::size_t>(t)].begin(), tcol[static_cast<std::size_t>(t)].end(),
+    const std::size_t first = thread_rows(n, t, nt).first;
+    std::copy(tcol_[static_cast<std::size_t>(t)].begin(), tcol_[static_cast<std::size_t>(t)].end(),
               pp_.col.begin() + pp_.row[first]);
-    std::copy(twall[static_cast<std::size_t>(t)].begin(), twall[static_cast<std::size_t>(t)].end(),
+    std::copy(twall_[static_cast<std::size_t>(t)].begin(), twall_[static_cast<std::size_t>(t)].end(),
               pw_.col.begin() + pw_.row[first]);
   }
+}
+
+// Pair constants (effective mass and radius) and, when `carry`, the history of every
+// pair that was in the old list.
+void NeighbourList::fill_pair_constants(const ParticleStore &p, const std::uint32_t *old_of_new, bool carry,
+                                        int nt) {
+  const std::size_t n = p.size();
+  const PairRows &old_pp = old_pp_, &old_pw = old_pw_;
   pp_.m_eff.resize(pp_.col.size());
   pp_.r_eff.resize(pp_.col.size());
   pp_.hist.assign(pp_.col.size() * hs_pp_, 0.0);
   pw_.hist.assign(pw_.col.size() * hs_pw_, 0.0);
-  const bool carry = have_old && (hs_pp_ || hs_pw_);
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (std::size_t a = 0; a < n; ++a) {
     // pair constants; a partner of the same size and mass (the common case) needs no
@@ -260,17 +295,13 @@ void NeighbourList::build(const ParticleStore &p, const std::vector<PlaneWall> &
     if (carry) {
       const std::size_t old_row = old_of_new ? old_of_new[a] : a;
       if (hs_pp_)
-        carry_row(old_pp, old_row, old_of_new, pp_.col.data() + pp_.row[a], count[a],
+        carry_row(old_pp, old_row, old_of_new, pp_.col.data() + pp_.row[a], count_[a],
                   pp_.hist.data() + pp_.row[a] * hs_pp_, hs_pp_, true);
       if (hs_pw_)
-        carry_row(old_pw, old_row, nullptr, pw_.col.data() + pw_.row[a], wcount[a],
+        carry_row(old_pw, old_row, nullptr, pw_.col.data() + pw_.row[a], wcount_[a],
                   pw_.hist.data() + pw_.row[a] * hs_pw_, hs_pw_, false);
     }
   }
-  x0_ = p.x;
-  y0_ = p.y;
-  z0_ = p.z;
-  ++builds_;
 }
 
 std::vector<std::size_t> NeighbourList::balanced_ranges(int parts,

@@ -96,7 +96,20 @@ class NeighbourList {
   static constexpr double kActiveWeight = 8.0;  // cost of a pair in range / a candidate
 
  private:
+  // What a build's row scan reads besides the particles and walls.
+  struct ScanInput {
+    const std::uint32_t *old_of_new;  // old index of each particle (null: same order)
+    const std::uint32_t *new_of_old;  // wet reorders: new index of each old particle
+    bool keep_bridges;                // wet with an old list: its bridged pairs stay
+  };
   void bin(const ParticleStore &p);
+  // the steps of build (neighbour.cpp)
+  int cell_runs(std::uint32_t cell, std::uint32_t *run_b, std::uint32_t *run_e, std::size_t &most) const;
+  void scan_rows(const ParticleStore &p, const std::vector<PlaneWall> &walls, const ScanInput &in,
+                 std::size_t b, std::size_t e, std::vector<std::uint32_t> &cols,
+                 std::vector<std::uint32_t> &wcols, std::vector<std::uint32_t> &buf);
+  void concatenate(std::size_t n, int nt);
+  void fill_pair_constants(const ParticleStore &p, const std::uint32_t *old_of_new, bool carry, int nt);
   NeighbourSettings s_;
   std::size_t hs_pp_ = 0, hs_pw_ = 0;
   PairRows pp_, pw_;
