@@ -1,3 +1,5 @@
+// Initial placement of the particle sets (insertion.hpp): explicit list, lattice with
+// optional jitter, random sequential packing; never overlapping a particle or a wall.
 #include <wetbed/kernel/errors.hpp>
 #include <wetbed/kernel/insertion.hpp>
 

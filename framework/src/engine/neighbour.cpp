@@ -1,3 +1,5 @@
+// The neighbour list (neighbour.hpp): binning, the row scan of a build (wet: bridged pairs
+// kept, history carried from the last list), pair constants and the balanced thread ranges.
 #include <wetbed/kernel/neighbour.hpp>
 
 #include <omp.h>
