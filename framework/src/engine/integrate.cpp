@@ -11,7 +11,9 @@ namespace wetbed {
 namespace {
 // The half-kick of particle a, v += dt/2 (F/m + g), w += dt/2 T/I: one expression for
 // both ends of the step. The loops reach every column they touch through it (a second
-// __restrict pointer to a column it writes would break the no-alias promise).
+// __restrict pointer to a column it writes would break the no-alias promise). Built
+// inside each thread's range: one shared through the OpenMP region is read through a
+// pointer, its doubles (h, g) reloaded after every store, and GCC no longer vectorizes.
 struct HalfKick {
   double *__restrict vx, *__restrict vy, *__restrict vz, *__restrict wx, *__restrict wy, *__restrict wz;
   double *__restrict fx, *__restrict fy, *__restrict fz, *__restrict tx, *__restrict ty, *__restrict tz;
@@ -49,7 +51,7 @@ struct HalfKick {
 void Simulation::kick_and_drift() {
   const std::size_t n0 = p_.size();
   ScopedTimer tm(timers_, t_integrate_, n0);
-  const HalfKick kick(p_, 0.5 * dt_, gx_, gy_, gz_);
+  const double h = 0.5 * dt_;
   double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict z = p_.z.data();
   const double dt = dt_;
   // the neighbour list's reference positions: the displacement check rides along
@@ -65,6 +67,7 @@ void Simulation::kick_and_drift() {
 #pragma omp parallel for schedule(static, 1) num_threads(nthreads_) if (n0 >= kParallelMinParticles) reduction(max : m2)
   for (int t = 0; t < nranges_; ++t) {
     const std::size_t b = ranges_[static_cast<std::size_t>(t)], e = ranges_[static_cast<std::size_t>(t) + 1];
+    const HalfKick kick(p_, h, gx_, gy_, gz_);  // the thread's own: its columns stay in registers
 #pragma omp simd reduction(max : m2)
     for (std::size_t a = b; a < e; ++a) {
       kick(a);
@@ -84,11 +87,12 @@ void Simulation::kick_and_drift() {
 double Simulation::closing_kick() {
   const std::size_t n = p_.size();
   ScopedTimer tm(timers_, t_integrate_, 0);
-  const HalfKick kick(p_, 0.5 * dt_, gx_, gy_, gz_);
+  const double h = 0.5 * dt_;
   double check = 0;
 #pragma omp parallel for schedule(static, 1) reduction(+ : check) num_threads(nthreads_) if (n >= kParallelMinParticles)
   for (int t = 0; t < nranges_; ++t) {
     const std::size_t b = ranges_[static_cast<std::size_t>(t)], e = ranges_[static_cast<std::size_t>(t) + 1];
+    const HalfKick kick(p_, h, gx_, gy_, gz_);
 #pragma omp simd reduction(+ : check)
     for (std::size_t a = b; a < e; ++a) {
       kick(a);
