@@ -41,7 +41,8 @@ GasSettings single_spout(const std::string &linear_solver) {
   for (int f = 0; f < 4; ++f) s.faces[std::size_t(f)].kind = FaceKind::no_slip;
   FaceBC &in = s.faces[int(FaceId::z_min)];
   in.kind = FaceKind::velocity_inlet;
-  in.patches = {InletPatch{{0.0, -1e300}, {0.07, 1e300}, 2.4}, InletPatch{{0.07, -1e300}, {0.08, 1e300}, 43.5},
+  in.patches = {InletPatch{{0.0, -1e300}, {0.07, 1e300}, 2.4},
+                InletPatch{{0.07, -1e300}, {0.08, 1e300}, 43.5},
                 InletPatch{{0.08, -1e300}, {0.15, 1e300}, 2.4}};
   s.faces[int(FaceId::z_max)].kind = FaceKind::pressure_outlet;
   s.linear_solver = linear_solver;
@@ -104,9 +105,10 @@ void BM_gas_step(benchmark::State &state, const std::string &solver, double dt) 
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_gas_step, cg_dt1e-4, std::string("cg"), 1e-4)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_gas_step, bicgstab_dt1e-4, std::string("bicgstab"), 1e-4)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_gas_step, cg_dt2e-4, std::string("cg"), 2e-4)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_gas_step, cg_dt1e - 4, std::string("cg"), 1e-4)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_gas_step, bicgstab_dt1e - 4, std::string("bicgstab"), 1e-4)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_gas_step, cg_dt2e - 4, std::string("cg"), 2e-4)->Unit(benchmark::kMillisecond);
 
 // The coupling kernel on the Tang bed as the spout scene runs it (15 x 2 x 60 cells of
 // 10 mm, 12,000 particles of d = 3 mm in the lower 0.25 m, divided void fraction): the
@@ -139,21 +141,30 @@ void BM_kernel(benchmark::State &state, int what) {
   const wetbed::coupling::Grid g = tang_grid();
   Kernel k(g, wetbed::FluidScene::VoidScheme::divided, wetbed::FluidScene::Smoothing::diffusion, 0.0);
   k.build(p);
-  std::vector<std::vector<double>> q(4, std::vector<double>(p.size(), 1e-9)), f(4, std::vector<double>(g.cells(), 0.0));
+  std::vector<std::vector<double>> q(4, std::vector<double>(p.size(), 1e-9)),
+      f(4, std::vector<double>(g.cells(), 0.0));
   std::vector<std::span<const double>> qin(q.begin(), q.end());
   std::vector<std::span<double>> fout(f.begin(), f.end());
   std::vector<double> eps(g.cells(), 0.6), at(p.size());
   for (auto _ : state) {
     switch (what) {
-      case 0: k.build(p); break;
-      case 1: k.distribute(q[0], f[0]); break;
-      case 2: k.distribute_fields(std::span(qin.data(), 4), std::span(fout.data(), 4)); break;
-      default: k.interpolate(eps, at); break;
+      case 0:
+        k.build(p);
+        break;
+      case 1:
+        k.distribute(q[0], f[0]);
+        break;
+      case 2:
+        k.distribute_fields(std::span(qin.data(), 4), std::span(fout.data(), 4));
+        break;
+      default:
+        k.interpolate(eps, at);
+        break;
     }
     benchmark::ClobberMemory();
   }
-  state.counters["ns_per_particle"] =
-      benchmark::Counter(double(p.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_particle"] = benchmark::Counter(
+      double(p.size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK_CAPTURE(BM_kernel, build, 0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_kernel, scatter_1, 1)->Unit(benchmark::kMicrosecond);

@@ -59,9 +59,9 @@ using nlohmann::json;
 
 constexpr std::size_t kPairs = 1024;
 constexpr std::size_t kParticles = 1024;
-constexpr double kRadius = 1.5e-3;   // m, glass beads d = 3 mm
-constexpr double kDensity = 2505.0;  // kg/m^3
-constexpr double kDt = 2e-5;         // s, the reference scene's step
+constexpr double kRadius = 1.5e-3;        // m, glass beads d = 3 mm
+constexpr double kDensity = 2505.0;       // kg/m^3
+constexpr double kDt = 2e-5;              // s, the reference scene's step
 constexpr double kBridgeFraction = 1e-3;  // bridge volume / particle volume (cohesion batches)
 const double kParticleVolume = 4.0 / 3.0 * std::numbers::pi * kRadius * kRadius * kRadius;
 
@@ -75,7 +75,8 @@ wetbed::PluginRegistry &registry() {
   static wetbed::PluginRegistry *reg = [] {
     auto *r = new wetbed::PluginRegistry();
     r->load_directories({env_or("WETBED_BENCH_PLUGIN_DIR", WETBED_BENCH_PLUGIN_DIR)});
-    for (const auto &f : r->failures()) std::fprintf(stderr, "not loaded: %s: %s\n", f.path.c_str(), f.reason.c_str());
+    for (const auto &f : r->failures())
+      std::fprintf(stderr, "not loaded: %s: %s\n", f.path.c_str(), f.reason.c_str());
     return r;
   }();
   return *reg;
@@ -99,8 +100,8 @@ void collect_models(const json &j, std::vector<const json *> &out) {
 }
 
 struct SceneModels {
-  std::string file;                    // relative to configs/
-  std::vector<const json *> objects;   // model objects in the scene
+  std::string file;                   // relative to configs/
+  std::vector<const json *> objects;  // model objects in the scene
   json scene;
 };
 
@@ -142,11 +143,16 @@ json complete_params(const wb_model_desc &d, json given, bool &synthesized) {
       synthesized = true;
       const double lo = std::isfinite(q.min) ? q.min : 0.0, hi = std::isfinite(q.max) ? q.max : HUGE_VAL;
       const double x = std::isfinite(hi) ? 0.5 * (lo + hi) : (lo > 0 ? 2 * lo : 1.0);
-      if (q.type == WB_PARAM_STRING) p[q.name] = q.choices ? std::string(q.choices).substr(0, std::string(q.choices).find('|')) : "";
-      else if (q.type == WB_PARAM_BOOL) p[q.name] = false;
-      else if (q.type == WB_PARAM_INTEGER) p[q.name] = static_cast<long long>(std::ceil(x));
-      else if (q.type == WB_PARAM_NUMBER_LIST || q.type == WB_PARAM_INTEGER_LIST) p[q.name] = json::array({x});
-      else p[q.name] = x;
+      if (q.type == WB_PARAM_STRING)
+        p[q.name] = q.choices ? std::string(q.choices).substr(0, std::string(q.choices).find('|')) : "";
+      else if (q.type == WB_PARAM_BOOL)
+        p[q.name] = false;
+      else if (q.type == WB_PARAM_INTEGER)
+        p[q.name] = static_cast<long long>(std::ceil(x));
+      else if (q.type == WB_PARAM_NUMBER_LIST || q.type == WB_PARAM_INTEGER_LIST)
+        p[q.name] = json::array({x});
+      else
+        p[q.name] = x;
     }
   }
   return p;
@@ -195,9 +201,9 @@ struct Batch {
     std::mt19937_64 rng(20240611);
     std::uniform_real_distribution<double> u(-1.0, 1.0), overlap(-3e-5, -1e-7), frac(0.0, 1.0);
     const double m = kParticleVolume * kDensity;
-    for (auto *v : {&gap_, &nx, &ny, &nz, &vn, &vtx, &vty, &vtz, &mvtx, &mvty, &mvtz, &wrx, &wry, &wrz, &mwrx,
-                    &mwry, &mwrz, &rad_i, &rad_j, &r_eff, &m_eff, &liquid, &bridge, &rupture, &fn, &ftx, &fty,
-                    &ftz, &tqx, &tqy, &tqz})
+    for (auto *v : {&gap_,   &nx,      &ny,  &nz,   &vn,   &vtx,  &vty,   &vtz,   &mvtx,  &mvty,  &mvtz,
+                    &wrx,    &wry,     &wrz, &mwrx, &mwry, &mwrz, &rad_i, &rad_j, &r_eff, &m_eff, &liquid,
+                    &bridge, &rupture, &fn,  &ftx,  &fty,  &ftz,  &tqx,   &tqy,   &tqz})
       v->assign(kPairs, 0.0);
     i.resize(kPairs);
     j.resize(kPairs);
@@ -279,7 +285,8 @@ struct Batch {
   }
 
   void clear_outputs() {
-    for (std::size_t p = 0; p < kPairs; ++p) fn[p] = ftx[p] = fty[p] = ftz[p] = tqx[p] = tqy[p] = tqz[p] = 0.0;
+    for (std::size_t p = 0; p < kPairs; ++p)
+      fn[p] = ftx[p] = fty[p] = ftz[p] = tqx[p] = tqy[p] = tqz[p] = 0.0;
   }
 
   std::size_t slots;
@@ -305,8 +312,8 @@ double bridge_gap_range(const wetbed::ModelInstance &m) {
 // Seconds per item and call, printed with an SI prefix ("12.3n" = 12.3 ns).
 void count_items(benchmark::State &state, std::size_t n, const char *counter) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
-  state.counters[counter] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
-                                                                         benchmark::Counter::kInvert);
+  state.counters[counter] = benchmark::Counter(
+      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // One pair model's compute_pairs on the 1024-pair batch.
@@ -317,7 +324,8 @@ void BM_pair_stage(benchmark::State &state, const wetbed::LoadedModel *lm) {
     const bool cohesion = lm->desc->stage == WB_STAGE_COHESION;
     Batch batch(model->desc().history_slots, cohesion ? bridge_gap_range(*model) : 0.0);
     const std::uint32_t fields = model->desc().fields_read;
-    const bool needs_fn = lm->desc->stage == WB_STAGE_CONTACT_TANGENTIAL || lm->desc->stage == WB_STAGE_ROLLING;
+    const bool needs_fn =
+        lm->desc->stage == WB_STAGE_CONTACT_TANGENTIAL || lm->desc->stage == WB_STAGE_ROLLING;
     if (needs_fn && !s.normal.empty() && registry().find(s.normal)) {
       auto nm = make_model(s.normal, s.normal_params);
       Batch nb(nm->desc().history_slots);
@@ -351,7 +359,8 @@ void BM_pair_chain(benchmark::State &state, const std::vector<std::pair<std::str
       models.push_back(make_model(name, params));
       slots += models.back()->desc().history_slots;
       fields |= models.back()->desc().fields_read;
-      if (models.back()->desc().stage == WB_STAGE_COHESION) range = std::max(range, bridge_gap_range(*models.back()));
+      if (models.back()->desc().stage == WB_STAGE_COHESION)
+        range = std::max(range, bridge_gap_range(*models.back()));
     }
     Batch batch(slots, range);
     std::vector<wb_pair_batch> views[2];
@@ -386,7 +395,8 @@ void BM_drag(benchmark::State &state, const wetbed::LoadedModel *lm) {
     std::uniform_real_distribution<double> eps_d(0.4, 1.0), slip_d(0.0, 20.0);
     const double rho = 1.2, mu = 1.8e-5;
     std::vector<std::uint32_t> index(kParticles);
-    std::vector<double> d(kParticles, 2 * kRadius), eps(kParticles), slip(kParticles), re(kParticles), f(kParticles);
+    std::vector<double> d(kParticles, 2 * kRadius), eps(kParticles), slip(kParticles), re(kParticles),
+        f(kParticles);
     for (std::size_t p = 0; p < kParticles; ++p) {
       index[p] = static_cast<std::uint32_t>(p);
       eps[p] = eps_d(rng);
@@ -474,9 +484,9 @@ wetbed::ParticleStore bed_particles() {
 void BM_neighbour_build(benchmark::State &state) {
   try {
     const wetbed::ParticleStore p = bed_particles();
-    const std::vector<wetbed::PlaneWall> walls = {
-        {-0.075, 0, 0, 1, 0, 0},  {0.075, 0, 0, -1, 0, 0}, {0, -0.010, 0, 0, 1, 0},
-        {0, 0.010, 0, 0, -1, 0},  {0, 0, 0.0, 0, 0, 1},    {0, 0, 0.5, 0, 0, -1}};
+    const std::vector<wetbed::PlaneWall> walls = {{-0.075, 0, 0, 1, 0, 0}, {0.075, 0, 0, -1, 0, 0},
+                                                  {0, -0.010, 0, 0, 1, 0}, {0, 0.010, 0, 0, -1, 0},
+                                                  {0, 0, 0.0, 0, 0, 1},    {0, 0, 0.5, 0, 0, -1}};
     wetbed::NeighbourSettings s;
     s.skin = 6e-4;
     s.range = 0;
@@ -498,7 +508,6 @@ void BM_neighbour_build(benchmark::State &state) {
     state.SkipWithError(e.what());
   }
 }
-
 
 }  // namespace
 

@@ -48,13 +48,13 @@ const char kDoc[] =
     "pi*sqrt(m/k) with m the reduced mass (m_min/2), 20 steps wanted per collision.";
 
 const wb_param kParams[] = {
-    wb::sdk::number("k", "N/m", 0.0, HUGE_VAL, nullptr,
-                    "normal spring stiffness; the force per unit overlap", true),
+    wb::sdk::number("k", "N/m", 0.0, HUGE_VAL, nullptr, "normal spring stiffness; the force per unit overlap",
+                    true),
 };
 
 const wb_model_desc kModels[] = {
-    wb::sdk::pair_model<AcmeLinearElastic>(WB_STAGE_CONTACT_NORMAL, "acme_linear_elastic",
-                                           "1.0.0", kDoc, kParams),
+    wb::sdk::pair_model<AcmeLinearElastic>(WB_STAGE_CONTACT_NORMAL, "acme_linear_elastic", "1.0.0", kDoc,
+                                           kParams),
 };
 
 }  // namespace

@@ -19,8 +19,7 @@ void check_relative(const char *model, const char *param, const std::string &pat
 template <class T>
 const T *need(const char *model, const char *field, const T *p, size_t n) {
   if (n > 0 && p == nullptr)
-    throw wb::sdk::Failure(std::string(model) + ": the state view has no '" + field +
-                           "' array");
+    throw wb::sdk::Failure(std::string(model) + ": the state view has no '" + field + "' array");
   return p;
 }
 

@@ -27,10 +27,8 @@ const char kDoc[] =
     "are saved in checkpoints.";
 
 const wb_param kParams[] = {
-    wb::sdk::number("dz", "m", 0, HUGE_VAL, "0.005",
-                    "Slab thickness of the solids-fraction profile.", true),
-    wb::sdk::number("threshold", "1", 0, 1, "0.3",
-                    "Solids fraction that marks the bed surface.", true),
+    wb::sdk::number("dz", "m", 0, HUGE_VAL, "0.005", "Slab thickness of the solids-fraction profile.", true),
+    wb::sdk::number("threshold", "1", 0, 1, "0.3", "Solids fraction that marks the bed surface.", true),
     average_start_param(),
 };
 
@@ -104,13 +102,12 @@ class BedHeight : public TimeAverage {
   std::string observables(const wb_state_view &v, double dz) const {
     if (samples() == 0) return nlohmann::json{{"samples", 0}}.dump();
     const double n = static_cast<double>(samples()), mean = sum_ / n;
-    return nlohmann::json{
-        {"samples", samples()},
-        {"mean", mean},
-        {"std", std::sqrt(std::max(0.0, sum2_ / n - mean * mean))},
-        {"min", min_},
-        {"max", max_},
-        {"profile_height", bed_height_of(mean_profile(), v.domain_lo[2], dz, threshold_)}}
+    return nlohmann::json{{"samples", samples()},
+                          {"mean", mean},
+                          {"std", std::sqrt(std::max(0.0, sum2_ / n - mean * mean))},
+                          {"min", min_},
+                          {"max", max_},
+                          {"profile_height", bed_height_of(mean_profile(), v.domain_lo[2], dz, threshold_)}}
         .dump();
   }
 

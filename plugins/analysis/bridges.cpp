@@ -40,7 +40,9 @@ class Bridges {
     for (size_t k = 0; k < v.n_pairs; ++k)
       if (v.pair_is_wall[k] && v.pair_bridge_volume[k] > 0) ++wall;
     const size_t pp = v.n_bridges - std::min(wall, v.n_bridges);
-    const double coord = v.n > 0 ? (2.0 * static_cast<double>(pp) + static_cast<double>(wall)) / static_cast<double>(v.n) : 0.0;
+    const double coord =
+        v.n > 0 ? (2.0 * static_cast<double>(pp) + static_cast<double>(wall)) / static_cast<double>(v.n)
+                : 0.0;
     const double total = v.liquid_in_bridges + v.liquid_in_films + v.liquid_removed;
     const double err = v.liquid_initial > 0 ? std::abs(total - v.liquid_initial) / v.liquid_initial : 0.0;
     max_err_ = std::max(max_err_, err);
@@ -50,8 +52,9 @@ class Bridges {
 
     std::string row;
     if (!called_)
-      row = "t [s],bridges [1],wall_bridges [1],liquid_bridges [m^3],liquid_films [m^3],"
-            "liquid_removed [m^3],liquid_total [m^3],coordination [1],conservation_error [1]\n";
+      row =
+          "t [s],bridges [1],wall_bridges [1],liquid_bridges [m^3],liquid_films [m^3],"
+          "liquid_removed [m^3],liquid_total [m^3],coordination [1],conservation_error [1]\n";
     row += fmt_g17(v.time) + ',' + std::to_string(v.n_bridges) + ',' + std::to_string(wall) + ',' +
            fmt_g17(v.liquid_in_bridges) + ',' + fmt_g17(v.liquid_in_films) + ',' + fmt_g17(v.liquid_removed) +
            ',' + fmt_g17(total) + ',' + fmt_g17(coord) + ',' + fmt_g17(err) + '\n';
@@ -71,9 +74,10 @@ class Bridges {
   // checkpoints: the running sums and where the CSV stands
   std::string wb_state_buffer_;
   std::string save_state() const {
-    return nlohmann::json{{"called", called_},       {"last_step", last_step_}, {"samples", samples_},
-                          {"max_err", max_err_},     {"sum_bridges", sum_bridges_},
-                          {"sum_coord", sum_coord_}, {"observables", observables_}}
+    return nlohmann::json{{"called", called_},           {"last_step", last_step_},
+                          {"samples", samples_},         {"max_err", max_err_},
+                          {"sum_bridges", sum_bridges_}, {"sum_coord", sum_coord_},
+                          {"observables", observables_}}
         .dump();
   }
   void load_state(const std::string &s) {
@@ -98,8 +102,6 @@ class Bridges {
 
 }  // namespace
 
-wb_model_desc bridges_model() {
-  return wb::sdk::analysis_model<Bridges>("bridges", "1.0.0", kDoc, kParams);
-}
+wb_model_desc bridges_model() { return wb::sdk::analysis_model<Bridges>("bridges", "1.0.0", kDoc, kParams); }
 
 }  // namespace wb::analysis

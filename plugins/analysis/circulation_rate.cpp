@@ -28,8 +28,7 @@ const char kDoc[] =
 
 const wb_param kParams[] = {
     wb::sdk::number("dz", "m", 0, HUGE_VAL, "0.005",
-                    "Slab thickness of the solids-fraction profile giving the bed height.",
-                    true),
+                    "Slab thickness of the solids-fraction profile giving the bed height.", true),
     wb::sdk::number("threshold", "1", 0, 1, "0.3",
                     "Solids fraction that marks the bed surface (as bed_height).", true),
     average_start_param(),
@@ -72,12 +71,11 @@ class CirculationRate : public TimeAverage {
     const size_t layers = layers_for(v, dz_);
     const double dz = (v.domain_hi[2] - v.domain_lo[2]) / static_cast<double>(layers);
     const double h = bed_height_of(solids_profile(v, layers), v.domain_lo[2], dz, threshold_);
-    const double area =
-        (v.domain_hi[0] - v.domain_lo[0]) * (v.domain_hi[1] - v.domain_lo[1]);
+    const double area = (v.domain_hi[0] - v.domain_lo[0]) * (v.domain_hi[1] - v.domain_lo[1]);
     double vb = 0, mb = 0, vneg = 0, vneg_speed = 0;
     for (size_t k = 0; k < v.n; ++k) {
-      if (!(v.z[k] < h) || v.x[k] < v.domain_lo[0] || v.x[k] > v.domain_hi[0] ||
-          v.y[k] < v.domain_lo[1] || v.y[k] > v.domain_hi[1] || v.z[k] < v.domain_lo[2])
+      if (!(v.z[k] < h) || v.x[k] < v.domain_lo[0] || v.x[k] > v.domain_hi[0] || v.y[k] < v.domain_lo[1] ||
+          v.y[k] > v.domain_hi[1] || v.z[k] < v.domain_lo[2])
         continue;
       const double vol = sphere_volume(v.radius[k]);
       vb += vol, mb += v.mass[k];

@@ -69,16 +69,16 @@ class Collisions : public TimeAverage {
     for (size_t q = 0; q < v.n_pairs; ++q) {
       if (!(v.pair_gap[q] < contact_gap_)) continue;
       const uint32_t i = v.pair_i[q];
-      if (i >= v.n) throw wb::sdk::Failure("collisions: pair " + std::to_string(q) +
-                                           " names particle " + std::to_string(i) +
-                                           " of " + std::to_string(v.n));
+      if (i >= v.n)
+        throw wb::sdk::Failure("collisions: pair " + std::to_string(q) + " names particle " +
+                               std::to_string(i) + " of " + std::to_string(v.n));
       if (v.pair_is_wall[q]) {
         touch_[i] |= 2, pw += 1;
       } else {
         const uint32_t j = v.pair_j[q];
-        if (j >= v.n) throw wb::sdk::Failure("collisions: pair " + std::to_string(q) +
-                                             " names particle " + std::to_string(j) +
-                                             " of " + std::to_string(v.n));
+        if (j >= v.n)
+          throw wb::sdk::Failure("collisions: pair " + std::to_string(q) + " names particle " +
+                                 std::to_string(j) + " of " + std::to_string(v.n));
         touch_[i] |= 1, touch_[j] |= 1, pp += 1;
       }
     }

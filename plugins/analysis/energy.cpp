@@ -71,8 +71,7 @@ class Energy {
     called_ = true;
     last_step_ = v.step;
 
-    observables_ = "{\"initial_total\":" + json_number(total0_) +
-                   ",\"final_total\":" + json_number(total) +
+    observables_ = "{\"initial_total\":" + json_number(total0_) + ",\"final_total\":" + json_number(total) +
                    ",\"max_relative_drift\":" + json_number(max_drift_) +
                    ",\"final_dissipated\":" + json_number(dissipated) + "}";
     return observables_.c_str();
@@ -82,7 +81,7 @@ class Energy {
   std::string wb_state_buffer_;
   std::string save_state() const {
     return nlohmann::json{{"called", called_}, {"last_step", last_step_}, {"total0", total0_},
-                          {"work0", work0_}, {"max_drift", max_drift_}, {"observables", observables_}}
+                          {"work0", work0_},   {"max_drift", max_drift_}, {"observables", observables_}}
         .dump();
   }
   void load_state(const std::string &s) {
@@ -109,8 +108,6 @@ class Energy {
 
 }  // namespace
 
-wb_model_desc energy_model() {
-  return wb::sdk::analysis_model<Energy>("energy", "1.0.0", kDoc, kParams);
-}
+wb_model_desc energy_model() { return wb::sdk::analysis_model<Energy>("energy", "1.0.0", kDoc, kParams); }
 
 }  // namespace wb::analysis

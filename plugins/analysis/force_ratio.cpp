@@ -38,9 +38,14 @@ const wb_param kParams[] = {
 class ForceRatio {
  public:
   ForceRatio(const wb::sdk::Params &p, const wb_host *host)
-      : host_(host), file_(p.text("file")), cell_(p.number("cell_size")),
-        bins_(static_cast<size_t>(p.integer("bins"))), phi_max_(p.number("phi_max")),
-        lb_(bins_, 0.0), c_(bins_, 0.0), count_(bins_, 0) {
+      : host_(host),
+        file_(p.text("file")),
+        cell_(p.number("cell_size")),
+        bins_(static_cast<size_t>(p.integer("bins"))),
+        phi_max_(p.number("phi_max")),
+        lb_(bins_, 0.0),
+        c_(bins_, 0.0),
+        count_(bins_, 0) {
     check_relative("force_ratio", "file", file_);
   }
 
@@ -60,8 +65,8 @@ class ForceRatio {
 
   std::string wb_state_buffer_;
   std::string save_state() const {
-    return nlohmann::json{{"called", called_}, {"last_step", last_step_}, {"samples", samples_},
-                          {"lb", lb_},         {"c", c_},                 {"count", count_}}
+    return nlohmann::json{{"called", called_}, {"last_step", last_step_}, {"samples", samples_}, {"lb", lb_},
+                          {"c", c_},           {"count", count_}}
         .dump();
   }
   void load_state(const std::string &s) {
@@ -112,7 +117,8 @@ class ForceRatio {
     }
     for (size_t k = 0; k < v.n; ++k) {
       const double phi = solid[cell_of[k]] / cell_volume;
-      const size_t b = std::min(bins_ - 1, static_cast<size_t>(std::max(0.0, phi / phi_max_ * static_cast<double>(bins_))));
+      const size_t b = std::min(
+          bins_ - 1, static_cast<size_t>(std::max(0.0, phi / phi_max_ * static_cast<double>(bins_))));
       lb_[b] += std::hypot(v.cohesion_fx[k], v.cohesion_fy[k], v.cohesion_fz[k]);
       c_[b] += std::hypot(v.contact_fx[k], v.contact_fy[k], v.contact_fz[k]);
       ++count_[b];

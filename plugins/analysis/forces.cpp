@@ -35,13 +35,14 @@ const char kDoc[] =
 const wb_param kParams[] = {
     wb::sdk::text("file", "\"forces.csv\"", "Time-series CSV below the output folder."),
     wb::sdk::text("cells_file", "\"forces_cells.csv\"", "Per-cell CSV (written at the end)."),
-    wb::sdk::text("bins_file", "\"forces_solids_fraction.csv\"", "Solids-fraction bins CSV (written at the end)."),
+    wb::sdk::text("bins_file", "\"forces_solids_fraction.csv\"",
+                  "Solids-fraction bins CSV (written at the end)."),
     wb::sdk::integer_list("cells", 1, 1e6, "null",
                           "[nx, ny, nz] cells over the domain for the per-cell averages; null: the gas "
                           "grid (one cell without gas)."),
     wb::sdk::integer("solids_fraction_bins", "1", 1, 1000, "13", "Number of solids-fraction bins."),
-    wb::sdk::number("solids_fraction_max", "1", 0, 1, "0.65", "Upper end of the bins (the last bin takes phi above)",
-                    true),
+    wb::sdk::number("solids_fraction_max", "1", 0, 1, "0.65",
+                    "Upper end of the bins (the last bin takes phi above)", true),
     average_start_param(),
 };
 
@@ -79,11 +80,13 @@ class Forces {
     need(m, "x", v.x, v.n), need(m, "y", v.y, v.n), need(m, "z", v.z, v.n);
     need(m, "mass", v.mass, v.n), need(m, "radius", v.radius, v.n);
     need(m, "contact_fx", v.contact_fx, v.n);
-    if (v.has_gas) need(m, "drag_fx", v.drag_fx, v.n), need(m, "pgrad_fx", v.pgrad_fx, v.n),
-        need(m, "particle_eps", v.particle_eps, v.n);
+    if (v.has_gas)
+      need(m, "drag_fx", v.drag_fx, v.n), need(m, "pgrad_fx", v.pgrad_fx, v.n),
+          need(m, "particle_eps", v.particle_eps, v.n);
     if (!called_) setup(v);
 
-    const double g = std::sqrt(v.gravity[0] * v.gravity[0] + v.gravity[1] * v.gravity[1] + v.gravity[2] * v.gravity[2]);
+    const double g =
+        std::sqrt(v.gravity[0] * v.gravity[0] + v.gravity[1] * v.gravity[1] + v.gravity[2] * v.gravity[2]);
     // solids fraction per sample cell (used without gas)
     std::vector<double> cell_phi;
     if (!v.has_gas) {
@@ -96,17 +99,19 @@ class Forces {
     std::array<double, kForces> mean{};
     const bool averaging = v.time >= start_;
     for (size_t k = 0; k < v.n; ++k) {
-      const std::array<double, kForces> f = {
-          mag(v.contact_fx, v.contact_fy, v.contact_fz, k), mag(v.cohesion_fx, v.cohesion_fy, v.cohesion_fz, k),
-          v.has_gas ? mag(v.drag_fx, v.drag_fy, v.drag_fz, k) : 0.0,
-          v.has_gas ? mag(v.pgrad_fx, v.pgrad_fy, v.pgrad_fz, k) : 0.0, v.mass[k] * g};
+      const std::array<double, kForces> f = {mag(v.contact_fx, v.contact_fy, v.contact_fz, k),
+                                             mag(v.cohesion_fx, v.cohesion_fy, v.cohesion_fz, k),
+                                             v.has_gas ? mag(v.drag_fx, v.drag_fy, v.drag_fz, k) : 0.0,
+                                             v.has_gas ? mag(v.pgrad_fx, v.pgrad_fy, v.pgrad_fz, k) : 0.0,
+                                             v.mass[k] * g};
       for (size_t i = 0; i < kForces; ++i) mean[i] += f[i];
       if (!averaging) continue;
       const size_t c = grid_.cell(v.x[k], v.y[k], v.z[k]);
       if (c == SampleGrid::kOutside) continue;
       double phi = v.has_gas ? 1 - v.particle_eps[k] : cell_phi[c];
       if (!(phi >= 0)) phi = 0;  // (NaN would make the bin index undefined)
-      size_t b = phi >= phi_max_ ? bins_ - 1 : static_cast<size_t>(phi / phi_max_ * static_cast<double>(bins_));
+      size_t b =
+          phi >= phi_max_ ? bins_ - 1 : static_cast<size_t>(phi / phi_max_ * static_cast<double>(bins_));
       if (b >= bins_) b = bins_ - 1;
       for (size_t i = 0; i < kForces; ++i) {
         cell_sum_[c * kForces + i] += f[i];
@@ -115,7 +120,8 @@ class Forces {
       }
       cell_count_[c] += 1, bin_count_[b] += 1, total_count_ += 1;
     }
-    std::string row = called_ ? "" : "t [s],contact [N],cohesion [N],drag [N],pressure_gradient [N],gravity [N]\n";
+    std::string row =
+        called_ ? "" : "t [s],contact [N],cohesion [N],drag [N],pressure_gradient [N],gravity [N]\n";
     const double inv = v.n ? 1.0 / static_cast<double>(v.n) : 0.0;
     row += csv_row({v.time, mean[0] * inv, mean[1] * inv, mean[2] * inv, mean[3] * inv, mean[4] * inv});
     wb::sdk::Host(host_).append_file(file_, row);
@@ -138,7 +144,8 @@ class Forces {
     StateIn s(data, "forces/1");
     called_ = s.u64() != 0, last_step_ = s.u64(), total_count_ = s.f64();
     for (size_t i = 0; i < kForces; ++i) total_sum_[i] = s.f64();
-    for (size_t d = 0; d < 3; ++d) grid_.n[d] = static_cast<size_t>(s.u64()), grid_.lo[d] = s.f64(), grid_.dx[d] = s.f64();
+    for (size_t d = 0; d < 3; ++d)
+      grid_.n[d] = static_cast<size_t>(s.u64()), grid_.lo[d] = s.f64(), grid_.dx[d] = s.f64();
     const size_t nc = called_ ? grid_.size() : 0;
     s.vec(cell_sum_, nc * kForces, "per-cell sums"), s.vec(cell_count_, nc, "per-cell counts");
     s.vec(bin_sum_, bins_ * kForces, "bin sums"), s.vec(bin_count_, bins_, "bin counts");
@@ -180,8 +187,9 @@ class Forces {
       const double w = phi_max_ / static_cast<double>(bins_);
       const double cnt = bin_count_[b], inv = cnt > 0 ? 1 / cnt : NAN;
       bins += csv_row({w * static_cast<double>(b), b + 1 == bins_ ? 1.0 : w * static_cast<double>(b + 1), cnt,
-                       bin_sum_[b * kForces] * inv, bin_sum_[b * kForces + 1] * inv, bin_sum_[b * kForces + 2] * inv,
-                       bin_sum_[b * kForces + 3] * inv, bin_sum_[b * kForces + 4] * inv});
+                       bin_sum_[b * kForces] * inv, bin_sum_[b * kForces + 1] * inv,
+                       bin_sum_[b * kForces + 2] * inv, bin_sum_[b * kForces + 3] * inv,
+                       bin_sum_[b * kForces + 4] * inv});
     }
     wb::sdk::Host h(host_);
     h.write_file(cells_file_, cells);
@@ -195,7 +203,8 @@ class Forces {
     const double grav = total_sum_[kForces - 1] * inv;
     for (size_t i = 0; i < kForces; ++i) {
       s += std::string(",\"") + kNames[i] + "\":" + num(total_sum_[i] * inv);
-      if (i + 1 < kForces) s += std::string(",\"") + kNames[i] + "_over_gravity\":" + num(total_sum_[i] * inv / grav);
+      if (i + 1 < kForces)
+        s += std::string(",\"") + kNames[i] + "_over_gravity\":" + num(total_sum_[i] * inv / grav);
     }
     return s + "}";
   }

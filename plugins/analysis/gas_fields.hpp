@@ -58,8 +58,7 @@ inline GasGrid need_gas(const char *model, const wb_state_view &v) {
     g.lo[d] = v.gas_lo[d];
     g.dx[d] = v.gas_dx[d];
     if (g.n[d] == 0 || !(g.dx[d] > 0))
-      throw wb::sdk::Failure(std::string(model) + ": the gas grid is empty along axis " +
-                             std::to_string(d));
+      throw wb::sdk::Failure(std::string(model) + ": the gas grid is empty along axis " + std::to_string(d));
   }
   const size_t nc = g.size();
   need(model, "gas_eps", v.gas_eps, nc), need(model, "gas_p", v.gas_p, nc);

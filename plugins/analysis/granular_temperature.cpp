@@ -38,10 +38,8 @@ const wb_param kParams[] = {
                           "Tang's 0.15 x 0.02 x 0.5 m single-spout bed, one cell in depth)."),
     wb::sdk::integer("min_particles", "1", 2, 1e9, "2",
                      "Particles a cell needs in a sample for a fluctuation about its mean."),
-    wb::sdk::integer("phi_bins", "1", 1, 100000, "13",
-                     "Number of solids-fraction bins over [0, phi_max]."),
-    wb::sdk::number("phi_max", "1", 0, 1, "0.65", "Upper end of the solids-fraction bins.",
-                    true),
+    wb::sdk::integer("phi_bins", "1", 1, 100000, "13", "Number of solids-fraction bins over [0, phi_max]."),
+    wb::sdk::number("phi_max", "1", 0, 1, "0.65", "Upper end of the solids-fraction bins.", true),
     wb::sdk::flag("vtr", "true", "Also write granular_temperature.vtr at the end."),
     average_start_param(),
 };
@@ -53,8 +51,8 @@ class GranularTemperature : public TimeAverage {
   GranularTemperature(const wb::sdk::Params &p, const wb_host *host)
       : GranularTemperature(p, host, cells_param("granular_temperature", p)) {
     if (min_n_ < 2)
-      throw wb::sdk::Failure("granular_temperature: parameter 'min_particles' = " +
-                             fmt_g17(min_n_) + " must be >= 2 (one particle has no fluctuation)");
+      throw wb::sdk::Failure("granular_temperature: parameter 'min_particles' = " + fmt_g17(min_n_) +
+                             " must be >= 2 (one particle has no fluctuation)");
   }
 
   const char *analyze(const wb_state_view &v) {
@@ -117,8 +115,7 @@ class GranularTemperature : public TimeAverage {
       const size_t c = cell_of_[k];
       if (c == SampleGrid::kOutside) continue;
       const double *s = &sum_[c * 5];
-      const double ex = v.vx[k] - s[1] / s[0], ey = v.vy[k] - s[2] / s[0],
-                   ez = v.vz[k] - s[3] / s[0];
+      const double ex = v.vx[k] - s[1] / s[0], ey = v.vy[k] - s[2] / s[0], ez = v.vz[k] - s[3] / s[0];
       fluct_[c] += ex * ex + ey * ey + ez * ez;
     }
     const bool averaging = in_window(v);
@@ -135,8 +132,8 @@ class GranularTemperature : public TimeAverage {
       double *a = sums(c);
       a[0] += theta, a[1] += 1;
       a[3] += s[1] / s[0], a[4] += s[2] / s[0], a[5] += s[3] / s[0];
-      const size_t b = std::min(bins_ - 1, static_cast<size_t>(std::max(0.0, eps) / phi_max_ *
-                                                               static_cast<double>(bins_)));
+      const size_t b = std::min(
+          bins_ - 1, static_cast<size_t>(std::max(0.0, eps) / phi_max_ * static_cast<double>(bins_)));
       bin_[2 * b] += theta, bin_[2 * b + 1] += 1;
     }
     if (averaging) count_sample();
@@ -170,16 +167,16 @@ class GranularTemperature : public TimeAverage {
     std::string phi = "eps_s [1],theta [m^2/s^2],samples [1]\n";
     for (size_t b = 0; b < bins_; ++b)
       phi += csv_row({(static_cast<double>(b) + 0.5) * phi_max_ / static_cast<double>(bins_),
-                      bin_[2 * b + 1] > 0 ? bin_[2 * b] / bin_[2 * b + 1] : NAN,
-                      bin_[2 * b + 1]});
+                      bin_[2 * b + 1] > 0 ? bin_[2 * b] / bin_[2 * b + 1] : NAN, bin_[2 * b + 1]});
     const wb::sdk::Host h = host();
     h.write_file("granular_temperature_cells.csv", cells);
     h.write_file("granular_temperature_phi.csv", phi);
     if (vtr_)
-      h.write_file("granular_temperature.vtr",
-                   rectilinear_grid(g, time, {{"theta", 1, &theta}, {"eps_s", 1, &eps},
-                                              {"samples", 1, &count},
-                                              {"mean_velocity", 3, &vel}}));
+      h.write_file("granular_temperature.vtr", rectilinear_grid(g, time,
+                                                                {{"theta", 1, &theta},
+                                                                 {"eps_s", 1, &eps},
+                                                                 {"samples", 1, &count},
+                                                                 {"mean_velocity", 3, &vel}}));
   }
 
   std::string observables() const {
@@ -208,16 +205,15 @@ class GranularTemperature : public TimeAverage {
   double phi_max_;
   bool vtr_;
   size_t ncell_;
-  std::vector<double> bin_;           // per phi bin: theta sum, count
-  std::vector<size_t> cell_of_;       // scratch of one sample
-  std::vector<double> sum_, fluct_;   // scratch of one sample
+  std::vector<double> bin_;          // per phi bin: theta sum, count
+  std::vector<size_t> cell_of_;      // scratch of one sample
+  std::vector<double> sum_, fluct_;  // scratch of one sample
 };
 
 }  // namespace
 
 wb_model_desc granular_temperature_model() {
-  return wb::sdk::analysis_model<GranularTemperature>("granular_temperature", "1.0.0", kDoc,
-                                                      kParams);
+  return wb::sdk::analysis_model<GranularTemperature>("granular_temperature", "1.0.0", kDoc, kParams);
 }
 
 }  // namespace wb::analysis

@@ -64,7 +64,8 @@ class GridVtk {
       const size_t c = g.cell(v.x[k], v.y[k], v.z[k]);
       if (c == nc) continue;
       mass[c] += v.mass[k];
-      mom[3 * c] += v.mass[k] * v.vx[k], mom[3 * c + 1] += v.mass[k] * v.vy[k], mom[3 * c + 2] += v.mass[k] * v.vz[k];
+      mom[3 * c] += v.mass[k] * v.vx[k], mom[3 * c + 1] += v.mass[k] * v.vy[k],
+          mom[3 * c + 2] += v.mass[k] * v.vz[k];
       count[c] += 1;
     }
     if (v.time >= start_) {
@@ -73,13 +74,15 @@ class GridVtk {
         sum_eps_[c] += v.gas_eps[c], sum_p_[c] += v.gas_p[c], sum_count_[c] += count[c];
         sum_u_[3 * c] += v.gas_ux[c], sum_u_[3 * c + 1] += v.gas_uy[c], sum_u_[3 * c + 2] += v.gas_uz[c];
         sum_mass_[c] += mass[c];
-        for (int d = 0; d < 3; ++d) sum_mom_[3 * c + static_cast<size_t>(d)] += mom[3 * c + static_cast<size_t>(d)];
+        for (int d = 0; d < 3; ++d)
+          sum_mom_[3 * c + static_cast<size_t>(d)] += mom[3 * c + static_cast<size_t>(d)];
       }
     }
     write_snapshot(v, g, mass, mom, count);
     last_step_ = v.step;
-    observables_ = "{\"snapshots\":" + std::to_string(snaps_.size()) + ",\"average_samples\":" +
-                   std::to_string(samples_) + ",\"collection\":\"" + prefix_ + "grid.pvd\"}";
+    observables_ = "{\"snapshots\":" + std::to_string(snaps_.size()) +
+                   ",\"average_samples\":" + std::to_string(samples_) + ",\"collection\":\"" + prefix_ +
+                   "grid.pvd\"}";
     return observables_.c_str();
   }
 
@@ -98,7 +101,8 @@ class GridVtk {
     const size_t nc = static_cast<size_t>(s.u64());  // the grid's size, from the scene
     resize(nc);
     for (double &x : sum_eps_) x = s.f64();
-    s.vec(sum_p_, nc, "pressure sums"), s.vec(sum_count_, nc, "count sums"), s.vec(sum_mass_, nc, "mass sums");
+    s.vec(sum_p_, nc, "pressure sums"), s.vec(sum_count_, nc, "count sums"),
+        s.vec(sum_mass_, nc, "mass sums");
     s.vec(sum_u_, 3 * nc, "gas velocity sums"), s.vec(sum_mom_, 3 * nc, "momentum sums");
     s.done();
   }
@@ -129,22 +133,30 @@ class GridVtk {
     }
     SampleGrid sg;
     for (size_t d = 0; d < 3; ++d) sg.n[d] = g.n[d], sg.lo[d] = g.lo[d], sg.dx[d] = g.dx[d];
-    const std::string vtr = rectilinear_grid(
-        sg, v.time,
-        {{"gas_velocity", 3, &u}, {"pressure", 1, &p}, {"void_fraction", 1, &eps},
-         {"particle_velocity", 3, &vp}, {"particle_count", 1, &count},
-         {"void_fraction_mean", 1, &eps_mean}, {"gas_velocity_mean", 3, &u_mean},
-         {"pressure_mean", 1, &p_mean}, {"solids_fraction_mean", 1, &phi_mean},
-         {"particle_velocity_mean", 3, &vp_mean}, {"particle_count_mean", 1, &count_mean}});
+    const std::string vtr = rectilinear_grid(sg, v.time,
+                                             {{"gas_velocity", 3, &u},
+                                              {"pressure", 1, &p},
+                                              {"void_fraction", 1, &eps},
+                                              {"particle_velocity", 3, &vp},
+                                              {"particle_count", 1, &count},
+                                              {"void_fraction_mean", 1, &eps_mean},
+                                              {"gas_velocity_mean", 3, &u_mean},
+                                              {"pressure_mean", 1, &p_mean},
+                                              {"solids_fraction_mean", 1, &phi_mean},
+                                              {"particle_velocity_mean", 3, &vp_mean},
+                                              {"particle_count_mean", 1, &count_mean}});
     char name[64];
     std::snprintf(name, sizeof name, "grid_%06zu.vtr", snaps_.size());
     wb::sdk::Host h(host_);
     h.write_file(prefix_ + name, vtr);
     snaps_.push_back({name, v.time});
-    std::string pvd = std::string("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" "
-                                  "byte_order=\"") + kByteOrder + "\" header_type=\"UInt64\">\n  <Collection>\n";
+    std::string pvd = std::string(
+                          "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" "
+                          "byte_order=\"") +
+                      kByteOrder + "\" header_type=\"UInt64\">\n  <Collection>\n";
     for (const Snap &sn : snaps_)
-      pvd += "    <DataSet timestep=\"" + fmt_g17(sn.time) + "\" group=\"\" part=\"0\" file=\"" + sn.file + "\"/>\n";
+      pvd += "    <DataSet timestep=\"" + fmt_g17(sn.time) + "\" group=\"\" part=\"0\" file=\"" + sn.file +
+             "\"/>\n";
     pvd += "  </Collection>\n</VTKFile>\n";
     h.write_file(prefix_ + "grid.pvd", pvd);
   }

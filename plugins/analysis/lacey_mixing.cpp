@@ -161,12 +161,11 @@ class LaceyMixing {
 
   std::string observables() const {
     auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-    return nlohmann::json{
-        {"final_M", num(last_m_)},
-        {"equilibrium_M", num(eq_n_ ? eq_sum_ / static_cast<double>(eq_n_) : NAN)},
-        {"equilibrium_samples", eq_n_},
-        {"label_time", labelled_ ? nlohmann::json(labelled_at_) : nlohmann::json()},
-        {"labelled", label_.size()}}
+    return nlohmann::json{{"final_M", num(last_m_)},
+                          {"equilibrium_M", num(eq_n_ ? eq_sum_ / static_cast<double>(eq_n_) : NAN)},
+                          {"equilibrium_samples", eq_n_},
+                          {"label_time", labelled_ ? nlohmann::json(labelled_at_) : nlohmann::json()},
+                          {"labelled", label_.size()}}
         .dump();
   }
 

@@ -40,8 +40,7 @@ const wb_param kParams[] = {
 // time sums per cell: particle volume, m vx, m vy, m vz
 class MassFlux : public TimeAverage {
  public:
-  MassFlux(const wb::sdk::Params &p, const wb_host *host)
-      : MassFlux(p, host, cells_param("mass_flux", p)) {}
+  MassFlux(const wb::sdk::Params &p, const wb_host *host) : MassFlux(p, host, cells_param("mass_flux", p)) {}
 
   const char *analyze(const wb_state_view &v) {
     const SampleGrid g(cells_, v.domain_lo, v.domain_hi);
@@ -100,8 +99,8 @@ class MassFlux : public TimeAverage {
       for (size_t iy = 0; iy < g.n[1]; ++iy)
         for (size_t ix = 0; ix < g.n[0]; ++ix) {
           const size_t c = ix + g.n[0] * (iy + g.n[1] * iz);
-          cells += csv_row({g.centre(0, ix), g.centre(1, iy), g.centre(2, iz), avg(g, c, 0),
-                            avg(g, c, 1), avg(g, c, 2), avg(g, c, 3)});
+          cells += csv_row({g.centre(0, ix), g.centre(1, iy), g.centre(2, iz), avg(g, c, 0), avg(g, c, 1),
+                            avg(g, c, 2), avg(g, c, 3)});
         }
     std::string prof = "height [m],x [m],flux_x [kg/(m^2 s)],flux_z [kg/(m^2 s)],eps_s [1]\n";
     for (double h : heights_) {

@@ -9,16 +9,14 @@
 
 namespace wb::analysis {
 
-SampleGrid::SampleGrid(const std::array<size_t, 3> &cells, const double *dom_lo,
-                       const double *dom_hi)
+SampleGrid::SampleGrid(const std::array<size_t, 3> &cells, const double *dom_lo, const double *dom_hi)
     : n(cells) {
   for (int d = 0; d < 3; ++d) {
     lo[d] = dom_lo[d];
     const double len = dom_hi[d] - dom_lo[d];
     if (!(len > 0))
-      throw wb::sdk::Failure("sampling grid: the domain has no extent along axis " +
-                             std::to_string(d) + " (lo = " + fmt_g17(dom_lo[d]) +
-                             ", hi = " + fmt_g17(dom_hi[d]) + ")");
+      throw wb::sdk::Failure("sampling grid: the domain has no extent along axis " + std::to_string(d) +
+                             " (lo = " + fmt_g17(dom_lo[d]) + ", hi = " + fmt_g17(dom_hi[d]) + ")");
     dx[d] = len / static_cast<double>(n[d]);
   }
 }
@@ -29,8 +27,7 @@ size_t SampleGrid::layer(double z) const {
   return std::min(static_cast<size_t>(f), n[2] - 1);
 }
 
-std::array<size_t, 3> cells_param(const char *model, const wb::sdk::Params &p,
-                                  const char *name) {
+std::array<size_t, 3> cells_param(const char *model, const wb::sdk::Params &p, const char *name) {
   const auto &j = p.at(name);
   if (!j.is_array() || j.size() != 3)
     throw wb::sdk::Failure(std::string(model) + ": parameter '" + name +
@@ -46,8 +43,7 @@ std::array<size_t, 3> cells_param(const char *model, const wb::sdk::Params &p,
   return n;
 }
 
-std::vector<double> numbers_param(const char *model, const wb::sdk::Params &p,
-                                  const char *name) {
+std::vector<double> numbers_param(const char *model, const wb::sdk::Params &p, const char *name) {
   const auto &j = p.at(name);
   if (!j.is_array() || j.empty())
     throw wb::sdk::Failure(std::string(model) + ": parameter '" + name +
@@ -108,14 +104,14 @@ wb_param average_start_param() {
 StateIn::StateIn(const std::string &data, const char *tag) : s_(data), tag_(tag) {
   const std::string got = text();
   if (got != tag_)
-    throw wb::sdk::Failure(std::string("checkpoint state is '") + got.substr(0, 64) +
-                           "', expected '" + tag_ + "'");
+    throw wb::sdk::Failure(std::string("checkpoint state is '") + got.substr(0, 64) + "', expected '" + tag_ +
+                           "'");
 }
 
 void StateIn::raw(void *p, size_t bytes) {
   if (bytes > s_.size() - pos_)
-    throw wb::sdk::Failure(tag_ + ": checkpoint state is truncated (" +
-                           std::to_string(s_.size()) + " bytes)");
+    throw wb::sdk::Failure(tag_ + ": checkpoint state is truncated (" + std::to_string(s_.size()) +
+                           " bytes)");
   if (bytes) std::memcpy(p, s_.data() + pos_, bytes);
   pos_ += bytes;
 }
@@ -123,8 +119,8 @@ void StateIn::raw(void *p, size_t bytes) {
 std::string StateIn::text() {
   const uint64_t len = u64();
   if (len > s_.size() - pos_)
-    throw wb::sdk::Failure(tag_ + ": checkpoint state is truncated (" +
-                           std::to_string(s_.size()) + " bytes)");
+    throw wb::sdk::Failure(tag_ + ": checkpoint state is truncated (" + std::to_string(s_.size()) +
+                           " bytes)");
   std::string out = s_.substr(pos_, len);
   pos_ += len;
   return out;
@@ -155,14 +151,13 @@ void StateIn::done() const {
                            " bytes left over");
 }
 
-std::string rectilinear_grid(const SampleGrid &g, double time,
-                             const std::vector<CellArray> &arrays) {
+std::string rectilinear_grid(const SampleGrid &g, double time, const std::vector<CellArray> &arrays) {
   AppendedBlock b;
-  const std::string extent = "0 " + std::to_string(g.n[0]) + " 0 " + std::to_string(g.n[1]) +
-                             " 0 " + std::to_string(g.n[2]);
+  const std::string extent =
+      "0 " + std::to_string(g.n[0]) + " 0 " + std::to_string(g.n[1]) + " 0 " + std::to_string(g.n[2]);
   std::string x = "<?xml version=\"1.0\"?>\n";
-  x += std::string("<VTKFile type=\"RectilinearGrid\" version=\"1.0\" byte_order=\"") +
-       kByteOrder + "\" header_type=\"UInt64\">\n";
+  x += std::string("<VTKFile type=\"RectilinearGrid\" version=\"1.0\" byte_order=\"") + kByteOrder +
+       "\" header_type=\"UInt64\">\n";
   x += "  <RectilinearGrid WholeExtent=\"" + extent + "\">\n";
   x += "    <FieldData>\n      ";
   x += b.array("Float64", "TimeValue", 1, &time, sizeof time, " NumberOfTuples=\"1\"");
@@ -173,17 +168,17 @@ std::string rectilinear_grid(const SampleGrid &g, double time,
     const size_t want = g.size() * static_cast<size_t>(a.components);
     if (a.data->size() != want)
       throw wb::sdk::Failure(std::string("vtr: array '") + a.name + "' has " +
-                             std::to_string(a.data->size()) + " values, expected " +
-                             std::to_string(want));
-    x += "        " + b.array("Float64", a.name, a.components, a.data->data(),
-                              a.data->size() * sizeof(double));
+                             std::to_string(a.data->size()) + " values, expected " + std::to_string(want));
+    x += "        " +
+         b.array("Float64", a.name, a.components, a.data->data(), a.data->size() * sizeof(double));
   }
   x += "      </CellData>\n";
   x += "      <Coordinates>\n";
   const char *names[3] = {"x", "y", "z"};
   for (int d = 0; d < 3; ++d) {
     std::vector<double> c(g.n[static_cast<size_t>(d)] + 1);
-    for (size_t i = 0; i < c.size(); ++i) c[i] = g.lo[static_cast<size_t>(d)] + static_cast<double>(i) * g.dx[static_cast<size_t>(d)];
+    for (size_t i = 0; i < c.size(); ++i)
+      c[i] = g.lo[static_cast<size_t>(d)] + static_cast<double>(i) * g.dx[static_cast<size_t>(d)];
     x += "        " + b.array("Float64", names[d], 1, c.data(), c.size() * sizeof(double));
   }
   x += "      </Coordinates>\n";

@@ -46,8 +46,10 @@ struct SampleGrid {
       idx[d] = static_cast<size_t>(f);
       if (idx[d] >= n[d]) {
         // a centre exactly on the upper face belongs to the last cell
-        if (p[d] <= lo[d] + dx[d] * static_cast<double>(n[d])) idx[d] = n[d] - 1;
-        else return kOutside;
+        if (p[d] <= lo[d] + dx[d] * static_cast<double>(n[d]))
+          idx[d] = n[d] - 1;
+        else
+          return kOutside;
       }
     }
     return idx[0] + n[0] * (idx[1] + n[1] * idx[2]);
@@ -58,8 +60,7 @@ struct SampleGrid {
 };
 
 // Reads the 'cells' parameter ([nx, ny, nz], each >= 1).
-std::array<size_t, 3> cells_param(const char *model, const wb::sdk::Params &p,
-                                  const char *name = "cells");
+std::array<size_t, 3> cells_param(const char *model, const wb::sdk::Params &p, const char *name = "cells");
 // Reads a list of numbers (e.g. 'heights'); at least one.
 std::vector<double> numbers_param(const char *model, const wb::sdk::Params &p, const char *name);
 

@@ -122,9 +122,10 @@ class PressureDrop {
     for (size_t k = 1; k < n && !resampled_; ++k) resampled_ = std::abs(t_[k] - t_[k - 1] - dt) > 1e-6 * dt;
     if (resampled_) {
       // 'every' not a multiple of the step: linear interpolation onto N even samples
-      wb::sdk::Host(host_).log(WB_LOG_WARN, "pressure_drop: samples are not evenly spaced (mean interval " +
-                                                fmt_g17(dt) + " s); the spectrum uses them linearly "
-                                                "interpolated onto an even grid. Make 'every' a multiple of dt.");
+      wb::sdk::Host(host_).log(WB_LOG_WARN,
+                               "pressure_drop: samples are not evenly spaced (mean interval " + fmt_g17(dt) +
+                                   " s); the spectrum uses them linearly "
+                                   "interpolated onto an even grid. Make 'every' a multiple of dt.");
       size_t j = 0;
       for (size_t k = 0; k < n; ++k) {
         const double t = t_.front() + static_cast<double>(k) * dt;

@@ -34,11 +34,14 @@ const char kDoc[] =
 const wb_param kParams[] = {
     wb::sdk::text("file", "\"spout.csv\"", "Time-series CSV below the output folder."),
     wb::sdk::text("profile_file", "\"spout_axis.csv\"", "Axis-profile CSV (written at the end)."),
-    wb::sdk::number("axis_x", "m", -HUGE_VAL, HUGE_VAL, "null", "Lateral position of the spout axis; null: the middle."),
+    wb::sdk::number("axis_x", "m", -HUGE_VAL, HUGE_VAL, "null",
+                    "Lateral position of the spout axis; null: the middle."),
     wb::sdk::number("width_height", "m", -HUGE_VAL, HUGE_VAL, "0.05",
                     "Height of the spout width (and axis values) in the time series."),
-    wb::sdk::number("spout_voidage", "1", 0, 1, "0.8", "Void fraction at and above which a cell belongs to the spout."),
-    wb::sdk::number("bed_solids_fraction", "1", 0, 1, "0.3", "Solids fraction that marks the bed surface.", true),
+    wb::sdk::number("spout_voidage", "1", 0, 1, "0.8",
+                    "Void fraction at and above which a cell belongs to the spout."),
+    wb::sdk::number("bed_solids_fraction", "1", 0, 1, "0.3", "Solids fraction that marks the bed surface.",
+                    true),
     wb::sdk::number("fountain_solids_fraction", "1", 0, 1, "0.01",
                     "Solids fraction on the axis that marks the fountain top.", true),
     average_start_param(),
@@ -162,8 +165,8 @@ class Spout {
     std::string out = "z [m],void_fraction [1],gas_velocity [m/s],spout_width [m]\n";
     const double inv = samples_ > 0 ? 1 / samples_ : NAN;
     for (size_t iz = 0; iz < sum_eps_.size(); ++iz)
-      out += csv_row({z0_ + static_cast<double>(iz) * dz_, sum_eps_[iz] * inv, sum_uz_[iz] * inv,
-                      sum_width_[iz] * inv});
+      out += csv_row(
+          {z0_ + static_cast<double>(iz) * dz_, sum_eps_[iz] * inv, sum_uz_[iz] * inv, sum_width_[iz] * inv});
     wb::sdk::Host(host_).write_file(profile_file_, out);
   }
 

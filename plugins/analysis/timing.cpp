@@ -118,23 +118,22 @@ class Timing {
       const std::string name = t.name ? t.name : "";
       const bool per_item = t.items > 0;
       const double ns = per_item ? 1e9 * t.seconds / static_cast<double>(t.items) : 0.0;
-      csv += csv_field(name) + ',' + std::to_string(t.calls) + ',' + std::to_string(t.items) +
-             ',' + fmt_g17(t.seconds) + ',' + fmt_g17(share(t.seconds)) + ',' +
+      csv += csv_field(name) + ',' + std::to_string(t.calls) + ',' + std::to_string(t.items) + ',' +
+             fmt_g17(t.seconds) + ',' + fmt_g17(share(t.seconds)) + ',' +
              (per_item ? fmt_g17(ns) : std::string()) + '\n';
-      md += "| " + md_cell(name) + " | " + std::to_string(t.calls) + " | " +
-            std::to_string(t.items) + " | " + fmt("%.6g", t.seconds) + " | " +
-            fmt("%.1f %%", 100.0 * share(t.seconds)) + " | " +
+      md += "| " + md_cell(name) + " | " + std::to_string(t.calls) + " | " + std::to_string(t.items) + " | " +
+            fmt("%.6g", t.seconds) + " | " + fmt("%.1f %%", 100.0 * share(t.seconds)) + " | " +
             (per_item ? fmt("%.4g", ns) : std::string("-")) + " |\n";
       calls_sum += t.calls;
       items_sum += t.items;
     }
-    md += "| **total** | " + std::to_string(calls_sum) + " | " + std::to_string(items_sum) +
-          " | " + fmt("%.6g", total) + " | " + (total > 0 ? "100.0 %" : "-") + " | - |\n\n";
+    md += "| **total** | " + std::to_string(calls_sum) + " | " + std::to_string(items_sum) + " | " +
+          fmt("%.6g", total) + " | " + (total > 0 ? "100.0 %" : "-") + " | - |\n\n";
     if (base_) md += "Window from t = " + fmt("%.6g", base_->time) + " s to the end.\n\n";
-    md += "Simulated time " + fmt("%.6g", v.time) + " s in " + std::to_string(v.step) +
-          " steps; wall time " + fmt("%.6g", wall) + " s.\n\n";
-    md += "Particle-steps: " + fmt("%.6g", particle_steps) + " (" + ps_source + "); " +
-          fmt("%.4g", rate) + " particle-steps/s.\n";
+    md += "Simulated time " + fmt("%.6g", v.time) + " s in " + std::to_string(v.step) + " steps; wall time " +
+          fmt("%.6g", wall) + " s.\n\n";
+    md += "Particle-steps: " + fmt("%.6g", particle_steps) + " (" + ps_source + "); " + fmt("%.4g", rate) +
+          " particle-steps/s.\n";
 
     wb::sdk::Host h(host_);
     h.write_file(prefix_ + ".csv", csv);
@@ -164,8 +163,6 @@ class Timing {
 
 }  // namespace
 
-wb_model_desc timing_model() {
-  return wb::sdk::analysis_model<Timing>("timing", "1.0.0", kDoc, kParams);
-}
+wb_model_desc timing_model() { return wb::sdk::analysis_model<Timing>("timing", "1.0.0", kDoc, kParams); }
 
 }  // namespace wb::analysis

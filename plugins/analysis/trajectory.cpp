@@ -26,26 +26,22 @@ const wb_param kParams[] = {
     wb::sdk::integer_list("ids", 0, 9007199254740992.0, nullptr,
                           "Particle ids to follow (uint64 'id', 0..N-1 in insertion "
                           "order); rows appear in this order."),
-    wb::sdk::text("file", "\"trajectory.csv\"",
-                  "CSV file below the run's output folder."),
+    wb::sdk::text("file", "\"trajectory.csv\"", "CSV file below the run's output folder."),
 };
 
 class Trajectory {
  public:
-  Trajectory(const wb::sdk::Params &p, const wb_host *host)
-      : host_(host), file_(p.text("file")) {
+  Trajectory(const wb::sdk::Params &p, const wb_host *host) : host_(host), file_(p.text("file")) {
     check_relative("trajectory", "file", file_);
     const auto &ids = p.at("ids");
     if (!ids.is_array() || ids.empty())
       throw wb::sdk::Failure("trajectory: parameter 'ids' must list at least one particle id");
     for (const auto &j : ids) {
       const long long v = j.get<long long>();
-      if (v < 0) throw wb::sdk::Failure("trajectory: particle ids are >= 0, got " +
-                                        std::to_string(v));
+      if (v < 0) throw wb::sdk::Failure("trajectory: particle ids are >= 0, got " + std::to_string(v));
       const auto id = static_cast<uint64_t>(v);
       if (!slot_.emplace(id, ids_.size()).second)
-        throw wb::sdk::Failure("trajectory: particle id " + std::to_string(id) +
-                               " is listed twice in 'ids'");
+        throw wb::sdk::Failure("trajectory: particle id " + std::to_string(id) + " is listed twice in 'ids'");
       ids_.push_back(id);
     }
     warned_.assign(ids_.size(), false);
@@ -81,10 +77,9 @@ class Trajectory {
         }
         continue;
       }
-      std::snprintf(row, sizeof row,
-                    "%.17g,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                    v.time, static_cast<unsigned long long>(ids_[s]), v.x[k], v.y[k], v.z[k],
-                    v.vx[k], v.vy[k], v.vz[k], v.wx[k], v.wy[k], v.wz[k]);
+      std::snprintf(row, sizeof row, "%.17g,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                    v.time, static_cast<unsigned long long>(ids_[s]), v.x[k], v.y[k], v.z[k], v.vx[k],
+                    v.vy[k], v.vz[k], v.wx[k], v.wy[k], v.wz[k]);
       out += row;
     }
     h.append_file(file_, out);
@@ -103,7 +98,8 @@ class Trajectory {
     called_ = j.at("called").get<bool>();
     last_step_ = j.at("last_step").get<uint64_t>();
     warned_ = j.at("warned").get<std::vector<bool>>();
-    if (warned_.size() != ids_.size()) throw wb::sdk::Failure("trajectory: saved state is for another 'ids' list");
+    if (warned_.size() != ids_.size())
+      throw wb::sdk::Failure("trajectory: saved state is for another 'ids' list");
   }
 
  private:

@@ -24,13 +24,10 @@ const char kDoc[] =
     "vz_max and vz_min and the particle samples. Accumulators are saved in checkpoints.";
 
 const wb_param kParams[] = {
-    wb::sdk::number_list("heights", "m", -HUGE_VAL, HUGE_VAL, "[0.05, 0.10]",
-                         "Heights z of the profiles."),
+    wb::sdk::number_list("heights", "m", -HUGE_VAL, HUGE_VAL, "[0.05, 0.10]", "Heights z of the profiles."),
     wb::sdk::number("band", "m", 0, HUGE_VAL, "0.005",
-                    "Thickness of the slab around each height whose particles are sampled.",
-                    true),
-    wb::sdk::integer("bins", "1", 1, 100000, "30",
-                     "Number of equal lateral bins over the domain's x range."),
+                    "Thickness of the slab around each height whose particles are sampled.", true),
+    wb::sdk::integer("bins", "1", 1, 100000, "30", "Number of equal lateral bins over the domain's x range."),
     average_start_param(),
 };
 
@@ -100,13 +97,12 @@ class VelocityProfiles : public TimeAverage {
   void write(const wb_state_view &v) {
     const double lo = v.domain_lo[0];
     const double dx = (v.domain_hi[0] - v.domain_lo[0]) / static_cast<double>(bins_);
-    std::string csv =
-        "height [m],x [m],vz_mean [m/s],vz_std [m/s],vx_mean [m/s],vx_std [m/s],samples [1]\n";
+    std::string csv = "height [m],x [m],vz_mean [m/s],vz_std [m/s],vx_mean [m/s],vx_std [m/s],samples [1]\n";
     for (size_t h = 0; h < heights_.size(); ++h)
       for (size_t b = 0; b < bins_; ++b) {
         const double *a = sums(h * bins_ + b);
-        csv += csv_row({heights_[h], lo + (static_cast<double>(b) + 0.5) * dx,
-                        mean(a, 1), stdev(a, 1), mean(a, 3), stdev(a, 3), a[0]});
+        csv += csv_row({heights_[h], lo + (static_cast<double>(b) + 0.5) * dx, mean(a, 1), stdev(a, 1),
+                        mean(a, 3), stdev(a, 3), a[0]});
       }
     host().write_file("velocity_profiles_profile.csv", csv);
   }

@@ -67,8 +67,8 @@ class VtkWriter {
   const char *analyze(const wb_state_view &v) {
     const bool already = !snaps_.empty() && snaps_.back().step == v.step;
     if (!v.final_call || (write_final_ && !already)) write_snapshot(v);
-    observables_ = "{\"snapshots\":" + std::to_string(snaps_.size()) + ",\"collection\":\"" +
-                   prefix_ + "particles.pvd\"}";
+    observables_ = "{\"snapshots\":" + std::to_string(snaps_.size()) + ",\"collection\":\"" + prefix_ +
+                   "particles.pvd\"}";
     return observables_.c_str();
   }
 
@@ -152,11 +152,11 @@ class VtkWriter {
 
   std::string collection() const {
     std::string s = "<?xml version=\"1.0\"?>\n";
-    s += std::string("<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"") +
-         kByteOrder + "\" header_type=\"UInt64\">\n  <Collection>\n";
+    s += std::string("<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"") + kByteOrder +
+         "\" header_type=\"UInt64\">\n  <Collection>\n";
     for (const Snapshot &sn : snaps_)
-      s += "    <DataSet timestep=\"" + fmt_g17(sn.time) + "\" group=\"\" part=\"0\" file=\"" +
-           sn.file + "\"/>\n";
+      s += "    <DataSet timestep=\"" + fmt_g17(sn.time) + "\" group=\"\" part=\"0\" file=\"" + sn.file +
+           "\"/>\n";
     s += "  </Collection>\n</VTKFile>\n";
     return s;
   }
@@ -170,8 +170,6 @@ class VtkWriter {
 
 }  // namespace
 
-wb_model_desc vtk_model() {
-  return wb::sdk::analysis_model<VtkWriter>("vtk", "1.0.0", kDoc, kParams);
-}
+wb_model_desc vtk_model() { return wb::sdk::analysis_model<VtkWriter>("vtk", "1.0.0", kDoc, kParams); }
 
 }  // namespace wb::analysis

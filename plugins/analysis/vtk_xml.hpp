@@ -18,8 +18,8 @@ constexpr const char *kByteOrder =
 // position of the array's UInt64 byte count within that block.
 class AppendedBlock {
  public:
-  std::string array(const char *type, const char *name, int components, const void *data,
-                    size_t bytes, const char *extra = "") {
+  std::string array(const char *type, const char *name, int components, const void *data, size_t bytes,
+                    const char *extra = "") {
     std::string tag = std::string("<DataArray type=\"") + type + "\" Name=\"" + name + "\"";
     if (components > 1) tag += " NumberOfComponents=\"" + std::to_string(components) + "\"";
     tag += extra;

@@ -57,8 +57,8 @@ WB_BRIDGE_INLINE double rupture_distance(Rupture rule, double theta, double R, d
 
 // The bridge loop's vector code for AVX-512 (x86-64-v4, 8 lanes) and AVX2 machines next
 // to the baseline, chosen at load time. All clones compute the same values: no FMA
-// contraction (-ffp-contract=off) and elementwise IEEE arithmetic only. GCC only: clang (14 at least, the fuzz preset's)
-// rejects target_clones on the member templates below, so a clang build has one clone.
+// contraction (-ffp-contract=off) and elementwise IEEE arithmetic only. GCC only: clang (14 at least, the
+// fuzz preset's) rejects target_clones on the member templates below, so a clang build has one clone.
 #if defined(__x86_64__) && defined(__has_attribute) && !defined(__clang__)
 #if __has_attribute(target_clones) && !defined(WETBED_NO_TARGET_CLONES)
 #define WB_BRIDGE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
@@ -201,7 +201,8 @@ class BridgeModel {
   static constexpr std::size_t kChunk = 256;
   // the law's inputs: the compacted columns, or the batch's own when every pair acts
   struct Inputs {
-    const double *__restrict S, *__restrict V, *__restrict ri, *__restrict rj, *__restrict r_eff, *__restrict m;
+    const double *__restrict S, *__restrict V, *__restrict ri, *__restrict rj, *__restrict r_eff,
+                                                                                   *__restrict m;
   };
   struct Columns {
     double S[kChunk], V[kChunk], ri[kChunk], rj[kChunk], r_eff[kChunk], m[kChunk];
@@ -223,7 +224,8 @@ class BridgeModel {
     bool finite = true;
     for (std::size_t p0 = 0; p0 < b.n; p0 += kChunk) {
       const std::size_t p1 = std::min(b.n, p0 + kChunk);
-      const bool all_act = rupture_distances<Wall>(gap + p0, vol + p0, ri + p0, rj + p0, r_eff + p0, rupture + p0, p1 - p0);
+      const bool all_act =
+          rupture_distances<Wall>(gap + p0, vol + p0, ri + p0, rj + p0, r_eff + p0, rupture + p0, p1 - p0);
       if (all_act) {
         // every pair of the chunk has a bridge that acts (a settled wet bed): the law
         // reads the batch's columns, and the forces are added in order (vectorised)
@@ -265,7 +267,8 @@ class BridgeModel {
   // The forces of a chunk whose pairs all act, added to pairs p0 ... p0 + n - 1 (the same
   // operations as the compacted path's scatter); whether they are all finite.
   template <bool Lub>
-  WB_BRIDGE_CLONES static bool add_forces(const wb_pair_batch &b, const Columns &c, std::size_t p0, std::size_t n) {
+  WB_BRIDGE_CLONES static bool add_forces(const wb_pair_batch &b, const Columns &c, std::size_t p0,
+                                          std::size_t n) {
     double *__restrict fn = b.fn + p0;
     double *__restrict ftx = b.ftx + p0;
     double *__restrict fty = b.fty + p0;
@@ -301,7 +304,8 @@ class BridgeModel {
                                           std::size_t n) const {
     // one loop per rule: GCC keeps a loop-invariant rule inside the vector loop and
     // computes both (Willett's division for Lian's bridges too)
-    if (bp_.rupture == Rupture::lian) return rupture_distances<Wall, Rupture::lian>(gap, vol, ri, rj, r_eff, out, n);
+    if (bp_.rupture == Rupture::lian)
+      return rupture_distances<Wall, Rupture::lian>(gap, vol, ri, rj, r_eff, out, n);
     return rupture_distances<Wall, Rupture::willett>(gap, vol, ri, rj, r_eff, out, n);
   }
   template <bool Wall, Rupture Rule>
@@ -344,7 +348,8 @@ class BridgeModel {
         c.m_cap[q] = a.m_cap;
         c.xn[q] = a.x_n;
         c.xt[q] = a.x_t;
-        small &= static_cast<unsigned>(a.x_n <= kExpm1SeriesRange) & static_cast<unsigned>(a.x_t <= kExpm1SeriesRange);
+        small &= static_cast<unsigned>(a.x_n <= kExpm1SeriesRange) &
+                 static_cast<unsigned>(a.x_t <= kExpm1SeriesRange);
       }
     }
     // The step's coefficients (dt = 0, eval: the closed forms stay). A settled or slow
@@ -386,9 +391,9 @@ class BridgeModel {
       std::snprintf(msg, sizeof msg,
                     "%s: non-finite bridge force (fn %g, ft %g %g %g) on %s pair (%u, %u): gap "
                     "%g m, bridge volume %g m^3, r_i %g m, r_j %g m, vn %g m/s",
-                    Law::kName, b.fn[p], b.ftx[p], b.fty[p], b.ftz[p], b.is_wall ? "particle-wall" : "particle-particle",
-                    b.i[p], b.j[p], b.gap[p], b.bridge_volume[p], b.rad_i[p], b.rad_j[p],
-                    b.vn[p]);
+                    Law::kName, b.fn[p], b.ftx[p], b.fty[p], b.ftz[p],
+                    b.is_wall ? "particle-wall" : "particle-particle", b.i[p], b.j[p], b.gap[p],
+                    b.bridge_volume[p], b.rad_i[p], b.rad_j[p], b.vn[p]);
       throw wb::sdk::Failure(msg);
     }
     throw wb::sdk::Failure(std::string(Law::kName) + ": non-finite bridge force");

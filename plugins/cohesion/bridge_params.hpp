@@ -48,23 +48,24 @@ inline constexpr wb_param kBridgeParams[] = {
 // followed by this text.
 #define WB_BRIDGE_COMMON_DOC                                                               \
   " Radius convention: R = 2 r_eff = 2 R_i R_j/(R_i + R_j) (R for equal spheres; a wall "  \
-  "is the limit R_j -> inf, R = 2 R_i). The capillary formula is evaluated at "             \
+  "is the limit R_j -> inf, R = 2 R_i). The capillary formula is evaluated at "            \
   "S = max(gap, min_gap), so any overlap gives the bounded force at min_gap; it is zero "  \
-  "for a pair without a bridge (bridge_volume = 0) and beyond the rupture distance "        \
-  "(Lian 1993 S_c = (1 + theta/2) V^(1/3) by default, or Willett 2000 eq. 15), which is "   \
-  "written to rupture_distance for every bridge. Attraction: fn -= F. Lubrication "         \
-  "(viscosity > 0): F_n = 6 pi mu R_l^2 v_n / S, F_t = 6 pi mu R_l v_t (8/15 ln(R_l/S) + "  \
-  "0.9588), bracket clipped at 0, S = max(gap, lubrication_min_gap), R_l = r_eff "          \
+  "for a pair without a bridge (bridge_volume = 0) and beyond the rupture distance "       \
+  "(Lian 1993 S_c = (1 + theta/2) V^(1/3) by default, or Willett 2000 eq. 15), which is "  \
+  "written to rupture_distance for every bridge. Attraction: fn -= F. Lubrication "        \
+  "(viscosity > 0): F_n = 6 pi mu R_l^2 v_n / S, F_t = 6 pi mu R_l v_t (8/15 ln(R_l/S) + " \
+  "0.9588), bracket clipped at 0, S = max(gap, lubrication_min_gap), R_l = r_eff "         \
   "(or Tang's particle radius); integrated as the exact exponential decay of the pair's "  \
-  "relative velocity over the step, F = c v (1 - exp(-x))/x, x = z c dt/m (m = m_eff "      \
+  "relative velocity over the step, F = c v (1 - exp(-x))/x, x = z c dt/m (m = m_eff "     \
   "normal, 2/7 m_eff tangential for solid spheres, z = lubrication_coordination): "        \
   "unconditionally stable, never reverses the pair's velocity, no time-step bound. Not "   \
   "to be combined with the wet restitution of linear_spring_dashpot_wet (double counting " \
   "of the viscous loss)."
 
 inline constexpr wb_knob kBridgeKnobs[] = {
-    {"min_gap", "capillary gap clamp: the force of overlapping pairs (smaller: closer to "
-                "the S -> 0 limit)"},
+    {"min_gap",
+     "capillary gap clamp: the force of overlapping pairs (smaller: closer to "
+     "the S -> 0 limit)"},
     {"lubrication_min_gap", "lubrication cut-off: stiffer, more dissipative near contact"},
 };
 

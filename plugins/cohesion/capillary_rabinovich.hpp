@@ -25,8 +25,7 @@ WB_BRIDGE_INLINE Meniscus meniscus(double R, double S, double V) {
   return {q, S + std::sqrt(S * S + q)};
 }
 // Rabinovich's first term 2 pi R gamma cos(theta) / (1 + S/(2d)) = ... q / (q + S sw).
-WB_BRIDGE_INLINE double rabinovich_first_term(const BridgeParams &bp, double R, double S,
-                                              const Meniscus &m) {
+WB_BRIDGE_INLINE double rabinovich_first_term(const BridgeParams &bp, double R, double S, const Meniscus &m) {
   return 2.0 * kPi * R * bp.gamma * bp.cos_theta * m.q / (m.q + S * m.sw);
 }
 
@@ -39,18 +38,16 @@ struct SinCos {
 };
 WB_BRIDGE_INLINE SinCos sin_cos_filling_angle(double a, double x) {  // x = a^2
   // sin a = a sum_m (-1)^m x^m/(2m+1)!, cos a = sum_m (-1)^m x^m/(2m)!, m = 0 ... 8 (9)
-  constexpr double s0 = 1.0, s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0,
-                   s4 = 1.0 / 362880.0, s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0,
-                   s7 = -1.0 / 1307674368000.0, s8 = 1.0 / 355687428096000.0;
-  constexpr double c0 = 1.0, c1 = -1.0 / 2.0, c2 = 1.0 / 24.0, c3 = -1.0 / 720.0,
-                   c4 = 1.0 / 40320.0, c5 = -1.0 / 3628800.0, c6 = 1.0 / 479001600.0,
-                   c7 = -1.0 / 87178291200.0, c8 = 1.0 / 20922789888000.0,
-                   c9 = -1.0 / 6402373705728000.0;
+  constexpr double s0 = 1.0, s1 = -1.0 / 6.0, s2 = 1.0 / 120.0, s3 = -1.0 / 5040.0, s4 = 1.0 / 362880.0,
+                   s5 = -1.0 / 39916800.0, s6 = 1.0 / 6227020800.0, s7 = -1.0 / 1307674368000.0,
+                   s8 = 1.0 / 355687428096000.0;
+  constexpr double c0 = 1.0, c1 = -1.0 / 2.0, c2 = 1.0 / 24.0, c3 = -1.0 / 720.0, c4 = 1.0 / 40320.0,
+                   c5 = -1.0 / 3628800.0, c6 = 1.0 / 479001600.0, c7 = -1.0 / 87178291200.0,
+                   c8 = 1.0 / 20922789888000.0, c9 = -1.0 / 6402373705728000.0;
   const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
-  const double sp = (s0 + s1 * x) + x2 * (s2 + s3 * x) +
-                    x4 * ((s4 + s5 * x) + x2 * (s6 + s7 * x)) + x8 * s8;
-  const double cp = (c0 + c1 * x) + x2 * (c2 + c3 * x) +
-                    x4 * ((c4 + c5 * x) + x2 * (c6 + c7 * x)) + x8 * (c8 + c9 * x);
+  const double sp = (s0 + s1 * x) + x2 * (s2 + s3 * x) + x4 * ((s4 + s5 * x) + x2 * (s6 + s7 * x)) + x8 * s8;
+  const double cp =
+      (c0 + c1 * x) + x2 * (c2 + c3 * x) + x4 * ((c4 + c5 * x) + x2 * (c6 + c7 * x)) + x8 * (c8 + c9 * x);
   return {a * sp, cp};
 }
 
@@ -73,8 +70,7 @@ struct Rabinovich {
     const SinCos t = sin_cos_filling_angle(std::sqrt(x), x);
     // sin(theta + a) = sin(theta) cos(a) + cos(theta) sin(a)
     return rabinovich_first_term(bp, s.R, S, m) +
-           2.0 * kPi * bp.gamma * s.r_small * t.sin *
-               (bp.sin_theta * t.cos + bp.cos_theta * t.sin);
+           2.0 * kPi * bp.gamma * s.r_small * t.sin * (bp.sin_theta * t.cos + bp.cos_theta * t.sin);
   }
   const BridgeParams &bp;
 };

@@ -13,9 +13,7 @@
 namespace wb::cohesion {
 
 // Willett's dimensionless half-separation s = (S/2) sqrt(R/V), R = 2 r_eff.
-inline double willett_half_separation(double R, double S, double V) {
-  return 0.5 * S * std::sqrt(R / V);
-}
+inline double willett_half_separation(double R, double S, double V) { return 0.5 * S * std::sqrt(R / V); }
 
 // willett: F = 2 pi R gamma cos(theta) / (1 + 2.1 s + 10 s^2)  (Willett 2000 eq. 12-13).
 struct Willett {
@@ -93,9 +91,8 @@ inline constexpr const char *kWillettRegressionDoc =
     "linear and quadratic in theta (radians), from the paper's appendix (as in Yade's "
     "Willett_numeric). Outside the fit (f4 > 0, f2 < 0) ln s is held at >= -700 and "
     "f2 exp(..) at >= 0, so F* <= exp(f1) stays finite." WB_BRIDGE_COMMON_DOC;
-inline constexpr wb_model_desc kWillettRegressionModel =
-    wb::sdk::pair_model<BridgeModel<WillettRegression>>(
-        WB_STAGE_COHESION, WillettRegression::kName, "1.1.0", kWillettRegressionDoc, kBridgeParams,
-        WB_FIELD_BRIDGE, BridgeModel<WillettRegression>::kSlots, kBridgeKnobs, std::size(kBridgeKnobs));
+inline constexpr wb_model_desc kWillettRegressionModel = wb::sdk::pair_model<BridgeModel<WillettRegression>>(
+    WB_STAGE_COHESION, WillettRegression::kName, "1.1.0", kWillettRegressionDoc, kBridgeParams,
+    WB_FIELD_BRIDGE, BridgeModel<WillettRegression>::kSlots, kBridgeKnobs, std::size(kBridgeKnobs));
 
 }  // namespace wb::cohesion

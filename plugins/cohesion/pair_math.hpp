@@ -21,9 +21,8 @@ namespace wb::cohesion {
 // relative), in Estrin's scheme (a short dependency chain).
 inline constexpr double kExpm1SeriesRange = 40.0 / 256.0;
 WB_BRIDGE_INLINE double expm1_series(double y) {
-  constexpr double c2 = 1.0 / 2, c3 = 1.0 / 6, c4 = 1.0 / 24, c5 = 1.0 / 120, c6 = 1.0 / 720,
-                   c7 = 1.0 / 5040, c8 = 1.0 / 40320, c9 = 1.0 / 362880, c10 = 1.0 / 3628800,
-                   c11 = 1.0 / 39916800;
+  constexpr double c2 = 1.0 / 2, c3 = 1.0 / 6, c4 = 1.0 / 24, c5 = 1.0 / 120, c6 = 1.0 / 720, c7 = 1.0 / 5040,
+                   c8 = 1.0 / 40320, c9 = 1.0 / 362880, c10 = 1.0 / 3628800, c11 = 1.0 / 39916800;
   const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
   return y * ((1.0 + c2 * y) + y2 * (c3 + c4 * y) + y4 * ((c5 + c6 * y) + y2 * (c7 + c8 * y)) +
               y8 * ((c9 + c10 * y) + y2 * c11));
@@ -67,9 +66,8 @@ WB_BRIDGE_INLINE double log_positive(double y) {
   e = high ? e + 1.0 : e;
   const double f = (m - 1.0) / (m + 1.0), f2 = f * f;
   const double f4 = f2 * f2, f8 = f4 * f4;
-  constexpr double a3 = 1.0 / 3, a5 = 1.0 / 5, a7 = 1.0 / 7, a9 = 1.0 / 9, a11 = 1.0 / 11,
-                   a13 = 1.0 / 13, a15 = 1.0 / 15, a17 = 1.0 / 17, a19 = 1.0 / 19, a21 = 1.0 / 21,
-                   a23 = 1.0 / 23;
+  constexpr double a3 = 1.0 / 3, a5 = 1.0 / 5, a7 = 1.0 / 7, a9 = 1.0 / 9, a11 = 1.0 / 11, a13 = 1.0 / 13,
+                   a15 = 1.0 / 15, a17 = 1.0 / 17, a19 = 1.0 / 19, a21 = 1.0 / 21, a23 = 1.0 / 23;
   const double p = ((1.0 + a3 * f2) + f4 * (a5 + a7 * f2)) + f8 * ((a9 + a11 * f2) + f4 * (a13 + a15 * f2)) +
                    f8 * f8 * ((a17 + a19 * f2) + f4 * (a21 + a23 * f2));
   constexpr double ln2_hi = 6.93147180369123816490e-01;  // 32 significant bits: e ln2_hi exact

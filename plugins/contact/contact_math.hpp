@@ -24,8 +24,7 @@ inline double tsuji_beta(double e) { return -damping_ratio_from_restitution(e); 
 // magnitude: the pair has turned since the vector was stored, and a spring that merely
 // changed frame must not lose or gain stored force. A vector exactly along n has no
 // defined tangential direction and is dropped.
-inline void rotate_into_plane(double &vx, double &vy, double &vz, double nx, double ny,
-                              double nz) {
+inline void rotate_into_plane(double &vx, double &vy, double &vz, double nx, double ny, double nz) {
   const double old2 = vx * vx + vy * vy + vz * vz;
   const double d = vx * nx + vy * ny + vz * nz;
   vx -= d * nx;

@@ -82,16 +82,14 @@ class Hertz {
 inline constexpr wb_param kHertzParams[] = {
     wb::sdk::number("youngs_modulus", "Pa", 0, HUGE_VAL, nullptr,
                     "Young's modulus E of the particle material", true),
-    wb::sdk::number("poisson_ratio", "1", 0, 0.5, nullptr, "Poisson ratio nu of the particle material",
-                    false, true),
-    wb::sdk::number("restitution", "1", 0, 1, nullptr,
-                    "restitution e setting the Tsuji dashpot (beta = ln e / sqrt(ln^2 e + pi^2))",
+    wb::sdk::number("poisson_ratio", "1", 0, 0.5, nullptr, "Poisson ratio nu of the particle material", false,
                     true),
+    wb::sdk::number("restitution", "1", 0, 1, nullptr,
+                    "restitution e setting the Tsuji dashpot (beta = ln e / sqrt(ln^2 e + pi^2))", true),
     wb::sdk::flag("tensile_clip", "true", kTensileClipDoc),
 };
 
 inline constexpr wb_model_desc kHertzModel =
-    wb::sdk::pair_model<Hertz>(
-        WB_STAGE_CONTACT_NORMAL, "hertz", "1.0.0", kHertzDoc, kHertzParams);
+    wb::sdk::pair_model<Hertz>(WB_STAGE_CONTACT_NORMAL, "hertz", "1.0.0", kHertzDoc, kHertzParams);
 
 }  // namespace wb::contact

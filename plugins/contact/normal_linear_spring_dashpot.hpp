@@ -138,9 +138,8 @@ inline constexpr wb_param kLinearSpringDashpotParams[] = {
 };
 
 inline constexpr wb_model_desc kLinearSpringDashpotModel =
-    wb::sdk::pair_model<LinearSpringDashpot>(
-        WB_STAGE_CONTACT_NORMAL, "linear_spring_dashpot", "1.0.0", kLinearSpringDashpotDoc,
-        kLinearSpringDashpotParams);
+    wb::sdk::pair_model<LinearSpringDashpot>(WB_STAGE_CONTACT_NORMAL, "linear_spring_dashpot", "1.0.0",
+                                             kLinearSpringDashpotDoc, kLinearSpringDashpotParams);
 
 inline constexpr wb_param kLinearSpringDashpotWetParams[] = {
     wb::sdk::number("k", "N/m", 0, HUGE_VAL, nullptr, "normal spring stiffness", true),
@@ -158,9 +157,8 @@ inline constexpr wb_param kLinearSpringDashpotWetParams[] = {
                     "hardly rebound (docs/closures.md)"),
 };
 
-inline constexpr wb_model_desc kLinearSpringDashpotWetModel =
-    wb::sdk::pair_model<LinearSpringDashpotWet>(
-        WB_STAGE_CONTACT_NORMAL, "linear_spring_dashpot_wet", "1.0.0", kLinearSpringDashpotWetDoc,
-        kLinearSpringDashpotWetParams, WB_FIELD_BRIDGE, LinearSpringDashpotWet::kSlots);
+inline constexpr wb_model_desc kLinearSpringDashpotWetModel = wb::sdk::pair_model<LinearSpringDashpotWet>(
+    WB_STAGE_CONTACT_NORMAL, "linear_spring_dashpot_wet", "1.0.0", kLinearSpringDashpotWetDoc,
+    kLinearSpringDashpotWetParams, WB_FIELD_BRIDGE, LinearSpringDashpotWet::kSlots);
 
 }  // namespace wb::contact

@@ -13,8 +13,13 @@ namespace wb::contact {
 namespace {
 
 const wb_model_desc kModels[] = {
-    kLinearSpringDashpotModel, kLinearSpringDashpotWetModel, kCoulombHistoryModel, kHertzModel,
-    kMindlinModel,             kRollingConstantModel,        kRollingEpsdModel,
+    kLinearSpringDashpotModel,
+    kLinearSpringDashpotWetModel,
+    kCoulombHistoryModel,
+    kHertzModel,
+    kMindlinModel,
+    kRollingConstantModel,
+    kRollingEpsdModel,
 };
 
 }  // namespace

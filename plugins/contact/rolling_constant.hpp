@@ -29,8 +29,7 @@ inline constexpr double kRollingOmegaTiny = 1e-10;  // rad/s
 class RollingConstant {
  public:
   RollingConstant(const wb::sdk::Params &p, const wb_host *)
-      : mu_(p.number("friction")),
-        mu_wall_(p.has("wall_friction") ? p.number("wall_friction") : mu_) {}
+      : mu_(p.number("friction")), mu_wall_(p.has("wall_friction") ? p.number("wall_friction") : mu_) {}
 
   void compute(const wb_pair_batch &b) const {
     if (!b.wrx || !b.wry || !b.wrz)
@@ -72,8 +71,7 @@ inline constexpr wb_param kRollingConstantParams[] = {
 };
 
 inline constexpr wb_model_desc kRollingConstantModel =
-    wb::sdk::pair_model<RollingConstant>(
-        WB_STAGE_ROLLING, "rolling_constant", "1.0.0", kRollingConstantDoc, kRollingConstantParams,
-        WB_FIELD_ROLLING_VELOCITY, 0);
+    wb::sdk::pair_model<RollingConstant>(WB_STAGE_ROLLING, "rolling_constant", "1.0.0", kRollingConstantDoc,
+                                         kRollingConstantParams, WB_FIELD_ROLLING_VELOCITY, 0);
 
 }  // namespace wb::contact

@@ -45,8 +45,7 @@ class RollingEpsd {
   }
 
   void compute(const wb_pair_batch &b) const {
-    if (!b.wrx || !b.wry || !b.wrz)
-      throw wb::sdk::Failure("rolling_epsd: batch carries no rolling velocity");
+    if (!b.wrx || !b.wry || !b.wrz) throw wb::sdk::Failure("rolling_epsd: batch carries no rolling velocity");
     with_friction(b, mu_, mu_wall_, [&](auto friction) {
       with_energy(b, [&]<bool Energy>() {
         if (b.is_wall)
@@ -132,8 +131,7 @@ inline constexpr wb_param kRollingEpsdParams[] = {
 };
 
 inline constexpr wb_model_desc kRollingEpsdModel =
-    wb::sdk::pair_model<RollingEpsd>(
-        WB_STAGE_ROLLING, "rolling_epsd", "1.0.0", kRollingEpsdDoc, kRollingEpsdParams,
-        WB_FIELD_ROLLING_VELOCITY, RollingEpsd::kSlots);
+    wb::sdk::pair_model<RollingEpsd>(WB_STAGE_ROLLING, "rolling_epsd", "1.0.0", kRollingEpsdDoc,
+                                     kRollingEpsdParams, WB_FIELD_ROLLING_VELOCITY, RollingEpsd::kSlots);
 
 }  // namespace wb::contact

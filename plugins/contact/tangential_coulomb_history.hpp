@@ -41,9 +41,8 @@ class CoulombHistory {
   }
 
   void compute(const wb_pair_batch &b) const {
-    with_friction(b, mu_, mu_wall_, [&](auto friction) {
-      with_energy(b, [&]<bool Energy>() { run<Energy>(b, friction); });
-    });
+    with_friction(b, mu_, mu_wall_,
+                  [&](auto friction) { with_energy(b, [&]<bool Energy>() { run<Energy>(b, friction); }); });
   }
 
   double time_scale(double m_min, double /*r_min*/, double *steps_wanted) const {
@@ -127,8 +126,7 @@ inline constexpr wb_param kCoulombHistoryParams[] = {
 };
 
 inline constexpr wb_model_desc kCoulombHistoryModel =
-    wb::sdk::pair_model<CoulombHistory>(
-        WB_STAGE_CONTACT_TANGENTIAL, "coulomb_history", "1.0.0", kCoulombHistoryDoc, kCoulombHistoryParams,
-        0, CoulombHistory::kSlots);
+    wb::sdk::pair_model<CoulombHistory>(WB_STAGE_CONTACT_TANGENTIAL, "coulomb_history", "1.0.0",
+                                        kCoulombHistoryDoc, kCoulombHistoryParams, 0, CoulombHistory::kSlots);
 
 }  // namespace wb::contact

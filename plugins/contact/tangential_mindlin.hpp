@@ -120,18 +120,16 @@ class Mindlin {
 inline constexpr wb_param kMindlinParams[] = {
     wb::sdk::number("youngs_modulus", "Pa", 0, HUGE_VAL, nullptr,
                     "Young's modulus E of the particle material (use the normal law's value)", true),
-    wb::sdk::number("poisson_ratio", "1", 0, 0.5, nullptr, "Poisson ratio nu of the particle material",
-                    false, true),
+    wb::sdk::number("poisson_ratio", "1", 0, 0.5, nullptr, "Poisson ratio nu of the particle material", false,
+                    true),
     wb::sdk::number("friction", "1", 0, HUGE_VAL, nullptr,
                     "Coulomb sliding friction coefficient between particles"),
     wb::sdk::number("wall_friction", "1", 0, HUGE_VAL, "null", kWallFrictionDoc),
     wb::sdk::number("restitution", "1", 0, 1, nullptr,
-                    "restitution e setting the tangential Tsuji dashpot (S_t = 8 G* sqrt(R* delta))",
-                    true),
+                    "restitution e setting the tangential Tsuji dashpot (S_t = 8 G* sqrt(R* delta))", true),
 };
 
-inline constexpr wb_model_desc kMindlinModel =
-    wb::sdk::pair_model<Mindlin>(
-        WB_STAGE_CONTACT_TANGENTIAL, "mindlin", "1.0.0", kMindlinDoc, kMindlinParams, 0, Mindlin::kSlots);
+inline constexpr wb_model_desc kMindlinModel = wb::sdk::pair_model<Mindlin>(
+    WB_STAGE_CONTACT_TANGENTIAL, "mindlin", "1.0.0", kMindlinDoc, kMindlinParams, 0, Mindlin::kSlots);
 
 }  // namespace wb::contact

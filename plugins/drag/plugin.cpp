@@ -20,8 +20,11 @@ namespace wb::drag {
 namespace {
 
 const wb_model_desc kModels[] = {
-    kBeetstraModel, kBeetstraTang2017AsPrintedModel, kKochHillModel, kGidaspowModel, kWenYuModel,
-    kErgunModel,    kDiFeliceModel,                  kTennetiModel,  kSchillerNaumannModel, kStokesModel,
+    kBeetstraModel,        kBeetstraTang2017AsPrintedModel,
+    kKochHillModel,        kGidaspowModel,
+    kWenYuModel,           kErgunModel,
+    kDiFeliceModel,        kTennetiModel,
+    kSchillerNaumannModel, kStokesModel,
 };
 
 }  // namespace

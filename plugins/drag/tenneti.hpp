@@ -13,8 +13,7 @@ struct Tenneti {
   static double f_hat(double eps, double re) {
     const double phi = 1 - eps;
     const double e3 = eps * eps * eps;
-    return (1 + 0.15 * std::pow(re, 0.687)) / e3 + 5.81 * phi / e3 +
-           0.48 * std::cbrt(phi) / (e3 * eps) +
+    return (1 + 0.15 * std::pow(re, 0.687)) / e3 + 5.81 * phi / e3 + 0.48 * std::cbrt(phi) / (e3 * eps) +
            phi * phi * phi * re * (0.95 + 0.61 * phi * phi * phi / (eps * eps));
   }
 };

@@ -54,8 +54,9 @@ std::vector<Point> sweep(double e) {
   const double eta = 2 * zeta_of(e) * std::sqrt(kK * m_eff);
   const double tc = kPi / std::sqrt(kK / m_eff - std::pow(eta / (2 * m_eff), 2));
   std::vector<Point> pts;
-  std::printf("\n  e = %.2f, t_c = %.4e s (linear spring-dashpot, k = %.0f N/m, two glass spheres d = 3 mm)\n",
-              e, tc, kK);
+  std::printf(
+      "\n  e = %.2f, t_c = %.4e s (linear spring-dashpot, k = %.0f N/m, two glass spheres d = 3 mm)\n", e, tc,
+      kK);
   // wall: the time loop of the run (one trajectory sample per step included)
   std::printf("  %8s %10s %12s %14s %14s\n", "t_c/dt", "steps", "wall [s]", "e error", "t_c error");
   for (double div : {10.0, 20.0, 50.0, 100.0, 200.0, 400.0}) {

@@ -39,7 +39,8 @@ TEST(GasAccuracy, PoiseuilleConvergesWithResolution) {
       grad_err = std::max(grad_err, std::abs(dpdz - G) / std::abs(G));
       for (int j = 0; j < ny; ++j) {
         const double y = (j + 0.5) * h / ny;
-        prof_err = std::max(prof_err, std::abs(g.uz()[cell(g, 0, j, k)] - poiseuille_velocity(y, h, U, eps)) / umax);
+        prof_err =
+            std::max(prof_err, std::abs(g.uz()[cell(g, 0, j, k)] - poiseuille_velocity(y, h, U, eps)) / umax);
       }
     }
     std::printf("%6d %12.4e %12.4e %8d %10.2f\n", ny, grad_err, prof_err, steps, secs);

@@ -42,16 +42,28 @@ json bed(double u) {
           {"domain", {{"lo", {0, 0, 0}}, {"hi", {kW, kW, 0.12}}}},
           {"time", {{"dt", 2e-5}, {"end", 0.45}}},
           {"materials", {{"glass", {{"density", kRhoP}, {"diameter", kD}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", kN}, {"seed", 5},
-                          {"region", {{"lo", {0, 0, 0}}, {"hi", {kW, kW, 0.09}}}}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "random_pack"},
+             {"count", kN},
+             {"seed", 5},
+             {"region", {{"lo", {0, 0, 0}}, {"hi", {kW, kW, 0.09}}}}}}},
           {"walls", "box"},
-          {"fluid", {{"cells", {2, 2, 12}}, {"density", kRhoG}, {"viscosity", kMu}, {"every", 5},
-                     {"boundaries", {{"z_min", {{"type", "velocity_inlet"}, {"velocity", u}}},
-                                     {"z_max", "pressure_outlet"}, {"walls", "free_slip"}}}}},
-          {"effects", {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
-                                    {"tangential", {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3},
-                                                    {"wall_friction", 0.0}}}}},
-                       {"drag", {{"model", "beetstra"}}}}}};
+          {"fluid",
+           {{"cells", {2, 2, 12}},
+            {"density", kRhoG},
+            {"viscosity", kMu},
+            {"every", 5},
+            {"boundaries",
+             {{"z_min", {{"type", "velocity_inlet"}, {"velocity", u}}},
+              {"z_max", "pressure_outlet"},
+              {"walls", "free_slip"}}}}},
+          {"effects",
+           {{"contact",
+             {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
+              {"tangential",
+               {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3}, {"wall_friction", 0.0}}}}},
+            {"drag", {{"model", "beetstra"}}}}}};
 }
 
 // Bed pressure drop (Pa): the distributor pressure (extrapolated from the two lowest cell
@@ -149,8 +161,8 @@ TEST(MinimumFluidization, PressureDropLevelsAtTheBedWeightNearWenYu) {
   const double a = (r1 * s22 - r2 * s12) / det, b = (s11 * r2 - s12 * r1) / det;
   const double u_mf = b > 0 ? (-a + std::sqrt(a * a + 4 * b * weight)) / (2 * b) : weight / a;
   const double u_closure = closure_u_mf("beetstra", eps_bed);
-  std::printf("U_mf = %.3f m/s (beetstra at the bed voidage %.3f: %.3f m/s; Wen-Yu %.3f m/s)\n", u_mf, eps_bed,
-              u_closure, u_wen_yu);
+  std::printf("U_mf = %.3f m/s (beetstra at the bed voidage %.3f: %.3f m/s; Wen-Yu %.3f m/s)\n", u_mf,
+              eps_bed, u_closure, u_wen_yu);
   EXPECT_NEAR(u_mf, u_closure, 0.1 * u_closure);
   EXPECT_NEAR(u_mf, u_wen_yu, 0.5 * u_wen_yu);
   for (std::size_t k = 0; k < us.size(); ++k) {

@@ -81,11 +81,9 @@ inline nlohmann::json with_defaults(const wb_model_desc &d, nlohmann::json param
   return params;
 }
 
-inline std::unique_ptr<wetbed::ModelInstance> make(const std::string &name,
-                                                   const nlohmann::json &params) {
+inline std::unique_ptr<wetbed::ModelInstance> make(const std::string &name, const nlohmann::json &params) {
   const auto &m = model(name);
-  return std::make_unique<wetbed::ModelInstance>(m, with_defaults(*m.desc, params),
-                                                 wetbed::null_host());
+  return std::make_unique<wetbed::ModelInstance>(m, with_defaults(*m.desc, params), wetbed::null_host());
 }
 
 // One pair's inputs. n is normalised by set_pair.
@@ -104,9 +102,8 @@ class Batch {
  public:
   explicit Batch(size_t n, size_t hist_slots = 3, bool is_wall = false, double dt = 1e-5)
       : n_(n), slots_(std::max<size_t>(hist_slots, 1)), is_wall_(is_wall), dt_(dt) {
-    for (auto *v : {&gap, &nx, &ny, &nz, &vn, &vtx, &vty, &vtz, &wrx, &wry, &wrz, &rad_i,
-                    &rad_j, &r_eff, &m_eff, &fn, &ftx, &fty, &ftz, &tqx, &tqy, &tqz,
-                    &e_elastic})
+    for (auto *v : {&gap,   &nx,    &ny,    &nz, &vn,  &vtx, &vty, &vtz, &wrx, &wry, &wrz,      &rad_i,
+                    &rad_j, &r_eff, &m_eff, &fn, &ftx, &fty, &ftz, &tqx, &tqy, &tqz, &e_elastic})
       v->assign(n, 0.0);
     nz.assign(n, 1.0);
     i.assign(n, 0);
@@ -198,8 +195,8 @@ class Batch {
   void set_dt(double dt) { dt_ = dt; }
 
   std::vector<uint32_t> i, j;
-  std::vector<double> gap, nx, ny, nz, vn, vtx, vty, vtz, wrx, wry, wrz, rad_i, rad_j, r_eff,
-      m_eff, fn, ftx, fty, ftz, tqx, tqy, tqz, e_elastic, hist;
+  std::vector<double> gap, nx, ny, nz, vn, vtx, vty, vtz, wrx, wry, wrz, rad_i, rad_j, r_eff, m_eff, fn, ftx,
+      fty, ftz, tqx, tqy, tqz, e_elastic, hist;
   std::vector<double> wall_friction;  // wall batches: per-wall override (NaN = model's)
   std::vector<double> bridge_volume;  // per pair (m^3); empty: the batch has no bridge field
 

@@ -42,8 +42,7 @@ inline std::vector<std::string> stage_models(const wetbed::PluginRegistry &reg,
 // parameters here (gtest then reports the suite as uninstantiated) instead of aborting
 // the listing; the suite's run-time coverage test loads it again and fails with the reason.
 inline std::vector<std::string> stage_models_or_empty(
-    const std::function<const wetbed::PluginRegistry *()> &registry,
-    std::initializer_list<wb_stage> stages) {
+    const std::function<const wetbed::PluginRegistry *()> &registry, std::initializer_list<wb_stage> stages) {
   try {
     return stage_models(*registry(), stages);
   } catch (const std::exception &) {
@@ -83,8 +82,8 @@ std::vector<std::string> stale_fixtures(const std::vector<std::string> &models,
 inline std::string no_fixture_message(const std::string &family, const std::string &model,
                                       const std::string &library, const std::string &where,
                                       const std::string &what) {
-  return family + " model '" + model + "' (" + library + ") has no fixture: add one to " + where +
-         " (" + what + ")";
+  return family + " model '" + model + "' (" + library + ") has no fixture: add one to " + where + " (" +
+         what + ")";
 }
 
 inline std::string joined(const std::vector<std::string> &v) {

@@ -41,8 +41,7 @@ namespace fs = std::filesystem;
 
 // A folder path for one run: WETBED_BINARY_DIR/test_runs/<tag>-<pid>, removed first.
 inline fs::path fresh_dir(const std::string &tag) {
-  const fs::path d =
-      fs::path(WETBED_BINARY_DIR) / "test_runs" / (tag + "-" + std::to_string(::getpid()));
+  const fs::path d = fs::path(WETBED_BINARY_DIR) / "test_runs" / (tag + "-" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
   return d;
@@ -117,10 +116,8 @@ struct RunResult {
 // `wetbed run SCENE --out DIR --quiet [--set S]... [extra...]`. A relative scene path is
 // taken relative to the source tree.
 inline RunResult run_scene(const std::string &scene, const std::string &tag,
-                           const std::vector<std::string> &sets,
-                           const std::vector<std::string> &extra = {}) {
-  const fs::path sp = fs::path(scene).is_absolute() ? fs::path(scene)
-                                                    : fs::path(WETBED_SOURCE_DIR) / scene;
+                           const std::vector<std::string> &sets, const std::vector<std::string> &extra = {}) {
+  const fs::path sp = fs::path(scene).is_absolute() ? fs::path(scene) : fs::path(WETBED_SOURCE_DIR) / scene;
   RunResult r;
   r.dir = fresh_dir(tag);
   std::vector<std::string> args{"run", sp.string(), "--out", r.dir.string(), "--quiet"};
@@ -202,9 +199,9 @@ struct Sample {
 // trajectory.csv (t,id,x,y,z,vx,vy,vz,wx,wy,wz) split by particle id, in time order.
 inline std::map<std::uint64_t, std::vector<Sample>> read_trajectory(const fs::path &p) {
   const Csv c = read_csv(p);
-  const std::size_t it = c.col("t"), iid = c.col("id"), ix = c.col("x"), iy = c.col("y"),
-                    iz = c.col("z"), ivx = c.col("vx"), ivy = c.col("vy"), ivz = c.col("vz"),
-                    iwx = c.col("wx"), iwy = c.col("wy"), iwz = c.col("wz");
+  const std::size_t it = c.col("t"), iid = c.col("id"), ix = c.col("x"), iy = c.col("y"), iz = c.col("z"),
+                    ivx = c.col("vx"), ivy = c.col("vy"), ivz = c.col("vz"), iwx = c.col("wx"),
+                    iwy = c.col("wy"), iwz = c.col("wz");
   std::map<std::uint64_t, std::vector<Sample>> out;
   for (const auto &r : c.rows)
     out[static_cast<std::uint64_t>(std::llround(r[iid]))].push_back(
@@ -217,7 +214,7 @@ inline std::map<std::uint64_t, std::vector<Sample>> read_trajectory(const fs::pa
 // locates the geometric start and end of a contact to O(dt^2) rather than O(dt).
 struct ContactWindow {
   bool found = false;
-  double t_start = 0, t_end = 0;  // s
+  double t_start = 0, t_end = 0;    // s
   std::size_t first = 0, last = 0;  // first and last sample in contact
   double duration() const { return t_end - t_start; }
 };
@@ -252,8 +249,6 @@ inline const wetbed::PluginRegistry &registry() {
 }
 
 // Validates and resolves a scene with the build's plugins (throws wetbed::InputError).
-inline wetbed::Scene resolve(const nlohmann::json &scene) {
-  return wetbed::resolve_scene(scene, registry());
-}
+inline wetbed::Scene resolve(const nlohmann::json &scene) { return wetbed::resolve_scene(scene, registry()); }
 
 }  // namespace wbtest

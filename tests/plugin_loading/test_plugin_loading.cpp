@@ -45,8 +45,7 @@ std::string failures_text(const PluginRegistry &r) {
 
 // A fresh, empty temporary folder per test.
 fs::path temp_dir(const std::string &tag) {
-  fs::path d = fs::temp_directory_path() /
-               ("wetbed_loader_" + tag + "_" + std::to_string(::getpid()));
+  fs::path d = fs::temp_directory_path() / ("wetbed_loader_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -180,8 +179,8 @@ TEST(GoodPlugin, InstanceOutlivesItsRegistry) {
   {
     PluginRegistry r;
     ASSERT_TRUE(r.load_library(kGoodLib));
-    inst = std::make_unique<wetbed::ModelInstance>(*r.find("loader_test_spring"),
-                                                   nlohmann::json{{"k", 10.0}}, nullptr);
+    inst = std::make_unique<wetbed::ModelInstance>(*r.find("loader_test_spring"), nlohmann::json{{"k", 10.0}},
+                                                   nullptr);
   }
   double gap = -0.5, fn = 0.0;
   wb_pair_batch b{};
@@ -262,28 +261,28 @@ INSTANTIATE_TEST_SUITE_P(
                 "ABI major version 3 does not match the host's 2 (rebuild the plugin against "
                 "this wetbed)"},
         Refusal{"wbt_abi_minor", "ABI version 2.1 is newer than the host's 2.0 (update wetbed)"},
-        Refusal{"wbt_fingerprint", "build fingerprint mismatch: plugin "
-                                   "'arch=fake;ptr=8;endian=le;double=8', host '" +
-                                       host_hard_fingerprint() + "'"},
+        Refusal{"wbt_fingerprint",
+                "build fingerprint mismatch: plugin "
+                "'arch=fake;ptr=8;endian=le;double=8', host '" +
+                    host_hard_fingerprint() + "'"},
         // file layout
         Refusal{"wbt_plain", "not a wetbed plugin: no 'wetbed' section"},
         // descriptor
         Refusal{"wbt_entry_null", "entry point returned no descriptor"},
         Refusal{"wbt_desc_abi", "descriptor ABI 2.1 differs from the stamp's 2.0"},
-        Refusal{"wbt_no_compute",
-                "model 'handmade_model' is a contact.normal model without compute_pairs"},
+        Refusal{"wbt_no_compute", "model 'handmade_model' is a contact.normal model without compute_pairs"},
         Refusal{"wbt_bad_stage", "model 'handmade_model' has invalid stage 7"},
         Refusal{"wbt_no_version", "model 'handmade_model' has no version"},
         Refusal{"wbt_desc_size", "descriptor states a model descriptor size of 0 bytes, less than the " +
                                      std::to_string(offsetof(wb_model_desc, analyze) + sizeof(void *)) +
                                      " of ABI 2.0"},
-        Refusal{"wbt_param_range",
-                "model 'handmade_model': parameter 'k' default -5 is outside (0, inf]"},
+        Refusal{"wbt_param_range", "model 'handmade_model': parameter 'k' default -5 is outside (0, inf]"},
         Refusal{"wbt_param_json",
                 "model 'handmade_model': parameter 'k' default '1e3 N/m' is not valid JSON"},
         Refusal{"wbt_param_dup", "model 'handmade_model': parameter 'k' is declared twice"},
-        Refusal{"wbt_param_choice", "model 'handmade_model': parameter 'mode' default "
-                                    "\"quadratic\" is not one of linear|hertz"},
+        Refusal{"wbt_param_choice",
+                "model 'handmade_model': parameter 'mode' default "
+                "\"quadratic\" is not one of linear|hertz"},
         Refusal{"wbt_dup_models", "model 'clash_model' is defined twice in this library"}),
     [](const ::testing::TestParamInfo<Refusal> &pi) { return std::string(pi.param.lib); });
 
@@ -316,11 +315,10 @@ TEST(Broken, WholeFolderIsScannedAndSurvived) {
   std::vector<std::string> failed;
   for (const auto &f : r.failures()) failed.push_back(fs::path(f.path).filename().string());
   const std::vector<std::string> expected{
-      "libwbt_abi_major.so",  "libwbt_abi_minor.so",     "libwbt_bad_stage.so",
-      "libwbt_clash_b.so",    "libwbt_desc_abi.so",      "libwbt_desc_size.so",     "libwbt_dup_models.so",
-      "libwbt_entry_null.so", "libwbt_fingerprint.so",   "libwbt_no_compute.so",
-      "libwbt_no_version.so", "libwbt_param_choice.so",  "libwbt_param_dup.so",
-      "libwbt_param_json.so", "libwbt_param_range.so",   "libwbt_plain.so",
+      "libwbt_abi_major.so",   "libwbt_abi_minor.so",  "libwbt_bad_stage.so",   "libwbt_clash_b.so",
+      "libwbt_desc_abi.so",    "libwbt_desc_size.so",  "libwbt_dup_models.so",  "libwbt_entry_null.so",
+      "libwbt_fingerprint.so", "libwbt_no_compute.so", "libwbt_no_version.so",  "libwbt_param_choice.so",
+      "libwbt_param_dup.so",   "libwbt_param_json.so", "libwbt_param_range.so", "libwbt_plain.so",
       "libwbt_wrong_alias.so"};
   EXPECT_EQ(failed, expected) << failures_text(r);
   for (const auto &f : r.failures()) {
@@ -489,8 +487,7 @@ TEST(Registry, DefaultSearchPathsStartWithTheEnvironment) {
   EXPECT_EQ(paths[0], "/nonexistent/first");  // listed although missing: a typo shows
   EXPECT_EQ(paths[1], kGood);                 // empty entries are skipped
   if (fs::is_directory(WETBED_TEST_PLUGIN_DIR)) {
-    EXPECT_NE(std::find(paths.begin(), paths.end(), std::string(WETBED_TEST_PLUGIN_DIR)),
-              paths.end());
+    EXPECT_NE(std::find(paths.begin(), paths.end(), std::string(WETBED_TEST_PLUGIN_DIR)), paths.end());
   }
   if (old)
     ::setenv("WETBED_PLUGIN_PATH", saved.c_str(), 1);

@@ -10,18 +10,18 @@ using wetbed::did_you_mean;
 
 TEST(DidYouMean, OneTypoOfEachKind) {
   const std::vector<std::string> c{"willett", "rabinovich", "beetstra", "koch_hill"};
-  EXPECT_EQ(did_you_mean("rabinovic", c), "rabinovich");   // deletion
-  EXPECT_EQ(did_you_mean("rabinovichh", c), "rabinovich"); // insertion
-  EXPECT_EQ(did_you_mean("rabinavich", c), "rabinovich");  // substitution
-  EXPECT_EQ(did_you_mean("rabinovihc", c), "rabinovich");  // transposition counts once
-  EXPECT_EQ(did_you_mean("BEETSTRA", c), "beetstra");      // case-insensitive
+  EXPECT_EQ(did_you_mean("rabinovic", c), "rabinovich");    // deletion
+  EXPECT_EQ(did_you_mean("rabinovichh", c), "rabinovich");  // insertion
+  EXPECT_EQ(did_you_mean("rabinavich", c), "rabinovich");   // substitution
+  EXPECT_EQ(did_you_mean("rabinovihc", c), "rabinovich");   // transposition counts once
+  EXPECT_EQ(did_you_mean("BEETSTRA", c), "beetstra");       // case-insensitive
   EXPECT_EQ(did_you_mean("Koch-Hill", c), "koch_hill");
 }
 
 TEST(DidYouMean, ThresholdIsMaxOfTwoAndAThirdOfTheLength) {
   // "abcdef": len 6, limit max(2, 2) = 2
-  EXPECT_EQ(did_you_mean("abcdef", {"abcdxy"}), "abcdxy");   // distance 2
-  EXPECT_EQ(did_you_mean("abcdef", {"abcxyz"}), "");         // distance 3
+  EXPECT_EQ(did_you_mean("abcdef", {"abcdxy"}), "abcdxy");  // distance 2
+  EXPECT_EQ(did_you_mean("abcdef", {"abcxyz"}), "");        // distance 3
   // "abcdefghijkl": len 12, limit 4
   EXPECT_EQ(did_you_mean("abcdefghijkl", {"abcdefghwxyz"}), "abcdefghwxyz");  // 4
   EXPECT_EQ(did_you_mean("abcdefghijkl", {"abcdefgvwxyz"}), "");              // 5

@@ -50,11 +50,13 @@ std::map<std::string, double> last_row(const fs::path &p) {
   const wbtest::Csv c = wbtest::read_csv(p);
   if (c.rows.empty()) throw std::runtime_error(p.string() + " has no rows");
   std::map<std::string, double> row;
-  for (std::size_t k = 0; k < c.header.size(); ++k) row[c.header[k].substr(0, c.header[k].find(' '))] = c.rows.back()[k];
+  for (std::size_t k = 0; k < c.header.size(); ++k)
+    row[c.header[k].substr(0, c.header[k].find(' '))] = c.rows.back()[k];
   return row;
 }
 
-void final_row(const fs::path &p, const std::string &prefix, const std::vector<std::string> &cols, Observables &out) {
+void final_row(const fs::path &p, const std::string &prefix, const std::vector<std::string> &cols,
+               Observables &out) {
   if (!fs::exists(p)) return;
   const auto row = last_row(p);
   for (const auto &c : cols) out[prefix + c] = row.at(c);
@@ -102,7 +104,8 @@ Observables extract(const fs::path &dir) {
   final_row(dir / "energy.csv", "energy_csv.final.",
             {"kinetic", "rotational", "potential", "elastic", "total", "dissipated"}, out);
   final_row(dir / "bridges.csv", "bridges_csv.final.",
-            {"bridges", "wall_bridges", "liquid_bridges", "liquid_films", "liquid_total", "coordination"}, out);
+            {"bridges", "wall_bridges", "liquid_bridges", "liquid_films", "liquid_total", "coordination"},
+            out);
   final_row(dir / "pressure_drop.csv", "pressure_drop_csv.final.", {"dp", "p_low", "p_high"}, out);
   trajectory_observables(dir / "trajectory.csv", out);
   return out;
@@ -125,7 +128,8 @@ bool ends_with(const std::string &s, const std::string &tail) {
 // colliding beads is chaotic); its tolerance is measured at regeneration (chaotic_tolerance).
 std::optional<Tolerance> fixed_tolerance(const std::string &q) {
   // integer bookkeeping set by the scene: any change is a change of behaviour
-  for (const char *k : {"summary.particles", "summary.particles_removed", "summary.steps", "summary.fluid.gas_steps"})
+  for (const char *k :
+       {"summary.particles", "summary.particles_removed", "summary.steps", "summary.fluid.gas_steps"})
     if (q == k) return Tolerance{0, 0, "fixed by the scene (particle count, steps): exact"};
   if (ends_with(q, ".samples"))
     return Tolerance{0, 0, "the number of analysis samples is fixed by the schedule: exact"};
@@ -156,10 +160,11 @@ Tolerance chaotic_tolerance(double spread) {
   // (through the decimal text, so that 3e-1 is stored as 0.3, not 0.30000000000000004)
   const double rel = std::stod(std::to_string(digit) + "e" + std::to_string(exponent));
   char why[200];
-  std::snprintf(why, sizeof why,
-                "trajectory-borne (chaotic): 2-4 threads instead of 1 moved it by up to %.2g relative; 4x that, "
-                "at least 1e-6",
-                spread);
+  std::snprintf(
+      why, sizeof why,
+      "trajectory-borne (chaotic): 2-4 threads instead of 1 moved it by up to %.2g relative; 4x that, "
+      "at least 1e-6",
+      spread);
   return Tolerance{rel, 0, why};
 }
 
@@ -175,8 +180,9 @@ Reference read_reference(const fs::path &p) {
   Reference r;
   for (auto it = j.at("quantities").begin(); it != j.at("quantities").end(); ++it) {
     const auto &q = it.value();
-    r.quantities[it.key()] = {q.at("value").get<double>(),
-                              Tolerance{q.at("rel_tol").get<double>(), q.value("abs_tol", 0.0), q.value("why", "")}};
+    r.quantities[it.key()] = {
+        q.at("value").get<double>(),
+        Tolerance{q.at("rel_tol").get<double>(), q.value("abs_tol", 0.0), q.value("why", "")}};
   }
   if (j.contains("omitted"))
     for (auto it = j["omitted"].begin(); it != j["omitted"].end(); ++it) r.omitted[it.key()] = it.value();
@@ -236,7 +242,8 @@ void regenerate(const std::string &name) {
     const auto fixed = fixed_tolerance(k);
     if (!fixed && !(spread.at(k) <= kMaxSpread)) {
       char why[160];
-      std::snprintf(why, sizeof why, "2-4 threads instead of 1 moved it by %.2g relative (> %.2g): too chaotic to compare",
+      std::snprintf(why, sizeof why,
+                    "2-4 threads instead of 1 moved it by %.2g relative (> %.2g): too chaotic to compare",
                     spread.at(k), kMaxSpread);
       ref.omitted[k] = why;
       continue;
@@ -244,7 +251,8 @@ void regenerate(const std::string &name) {
     ref.quantities[k] = {v, fixed ? *fixed : chaotic_tolerance(spread.at(k))};
   }
   write_reference(kCasesDir / name / "reference.json", name, ref);
-  std::printf("regenerated %s (%zu quantities)\n", (kCasesDir / name / "reference.json").c_str(), values.size());
+  std::printf("regenerated %s (%zu quantities)\n", (kCasesDir / name / "reference.json").c_str(),
+              values.size());
 }
 
 class StoredReference : public ::testing::TestWithParam<std::string> {};
@@ -274,7 +282,8 @@ TEST_P(StoredReference, MatchesTheCurrentBuild) {
   }
   for (const auto &[k, v] : got)
     if (!ref.quantities.count(k) && !ref.omitted.count(k))
-      ADD_FAILURE() << name << ": " << k << " has no stored reference (regenerate: tests/regression/README.md)";
+      ADD_FAILURE() << name << ": " << k
+                    << " has no stored reference (regenerate: tests/regression/README.md)";
 }
 
 INSTANTIATE_TEST_SUITE_P(Regression, StoredReference, ::testing::ValuesIn(compiled_cases()),

@@ -73,9 +73,10 @@ struct Binary {
 // normal_collision.json at the given restitution, clip and step; one sample per step.
 Binary run_binary(double e, bool clip, double dt, const std::string &tag,
                   std::vector<std::string> more = {}) {
-  std::vector<std::string> sets{"effects.contact.normal.restitution=" + num(e),
-                                std::string("effects.contact.normal.tensile_clip=") + (clip ? "true" : "false"),
-                                "time.dt=" + num(dt), "effects.analysis[0].every=" + num(dt)};
+  std::vector<std::string> sets{
+      "effects.contact.normal.restitution=" + num(e),
+      std::string("effects.contact.normal.tensile_clip=") + (clip ? "true" : "false"), "time.dt=" + num(dt),
+      "effects.analysis[0].every=" + num(dt)};
   sets.insert(sets.end(), more.begin(), more.end());
   const auto r = wbtest::run_scene("configs/verify/normal_collision.json", tag, sets);
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -135,10 +136,10 @@ TEST(VerifyNormalCollision, RestitutionWithTensileClipMatchesDampedOscillator) {
 
 TEST(VerifyNormalCollision, ElasticCollisionConservesEnergyAndMomentum) {
   const double m_eff = kMass / 2, tc = collision_time(kK, m_eff, 1.0), dt = tc / kStepsPerTc;
-  const auto r = wbtest::run_scene(
-      "configs/verify/normal_collision.json", "nc_energy",
-      {"effects.contact.normal.restitution=1", "time.dt=" + num(dt),
-       "effects.analysis[0].every=" + num(dt), "effects.analysis[1].every=" + num(dt)});
+  const auto r =
+      wbtest::run_scene("configs/verify/normal_collision.json", "nc_energy",
+                        {"effects.contact.normal.restitution=1", "time.dt=" + num(dt),
+                         "effects.analysis[0].every=" + num(dt), "effects.analysis[1].every=" + num(dt)});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = wbtest::read_json(r.dir / "summary.json");
   const auto &en = s.at("observables").at("energy");
@@ -177,8 +178,7 @@ TEST(VerifyNormalCollision, UnequalSpheresConserveMomentumAndUseReducedMass) {
   const auto r = wbtest::run_scene(
       "configs/verify/normal_collision.json", "nc_unequal",
       {"effects.contact.normal.restitution=" + num(e), "time.dt=" + num(dt),
-       "effects.analysis[0].every=" + num(dt),
-       "particles[0].positions=[[0,0,0],[" + num(x1) + ",0,0]]",
+       "effects.analysis[0].every=" + num(dt), "particles[0].positions=[[0,0,0],[" + num(x1) + ",0,0]]",
        "particles[0].diameters=[" + num(kD) + "," + num(d1) + "]"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto tr = wbtest::read_trajectory(r.dir / "trajectory.csv");
@@ -217,9 +217,9 @@ TEST(VerifyWallCollision, LinearRestitutionAndTimeWithParticleMass) {
   const double v = 1.0;  // wall_collision.json: 1 m/s onto the floor
   for (double e : {0.1, 0.5, 0.9, 1.0}) {
     const double tc = collision_time(kK, kMass, e), dt = tc / kStepsPerTc;  // m_eff = m
-    const Single s = run_wall("wall_linear", dt,
-                              {"effects.contact.normal.restitution=" + num(e),
-                               "effects.contact.normal.tensile_clip=false"});
+    const Single s = run_wall(
+        "wall_linear", dt,
+        {"effects.contact.normal.restitution=" + num(e), "effects.contact.normal.tensile_clip=false"});
     ASSERT_GT(s.t.size(), 10u);
     EXPECT_NEAR(s.vz.front(), -v, 1e-12);
     const double e_meas = s.vz.back() / v;
@@ -236,8 +236,9 @@ TEST(VerifyWallCollision, LinearRestitutionAndTimeWithParticleMass) {
 TEST(VerifyWallCollision, LinearWithClipMatchesDampedOscillator) {
   for (double e : {0.3, 0.7}) {
     const double tc = collision_time(kK, kMass, e), dt = tc / kStepsPerTc;
-    const Single s = run_wall("wall_clip", dt, {"effects.contact.normal.restitution=" + num(e),
-                                                "effects.contact.normal.tensile_clip=true"});
+    const Single s = run_wall(
+        "wall_clip", dt,
+        {"effects.contact.normal.restitution=" + num(e), "effects.contact.normal.tensile_clip=true"});
     ASSERT_GT(s.t.size(), 10u);
     const double e_eff = clipped_restitution(e);
     const double tol = 3 * zeta_of(e) * std::sqrt(kK / kMass) * dt;
@@ -255,11 +256,11 @@ TEST(VerifyWallCollision, HertzElasticPeakOverlapAndContactTime) {
   for (double v : {1.0, 0.3}) {
     const double dmax = std::pow(15 * kMass * v * v / (16 * es * std::sqrt(kR)), 0.4);
     const double tc = 2 * beta_int * dmax / v, dt = tc / kStepsPerTc;
-    const Single s = run_wall(
-        "wall_hertz", dt,
-        {"effects.contact.normal={\"model\":\"hertz\",\"youngs_modulus\":" + num(E) +
-             ",\"poisson_ratio\":" + num(nu) + ",\"restitution\":1}",
-         "particles[0].velocities=[[0,0," + num(-v) + "]]", "time.end=" + num(1e-4 / v + 1.5 * tc)});
+    const Single s =
+        run_wall("wall_hertz", dt,
+                 {"effects.contact.normal={\"model\":\"hertz\",\"youngs_modulus\":" + num(E) +
+                      ",\"poisson_ratio\":" + num(nu) + ",\"restitution\":1}",
+                  "particles[0].velocities=[[0,0," + num(-v) + "]]", "time.end=" + num(1e-4 / v + 1.5 * tc)});
     ASSERT_GT(s.t.size(), 10u);
     const double peak = -*std::min_element(s.gap.begin(), s.gap.end());
     const auto w = wbtest::contact_window(s.t, s.gap);
@@ -269,8 +270,8 @@ TEST(VerifyWallCollision, HertzElasticPeakOverlapAndContactTime) {
     EXPECT_NEAR(peak, dmax, wdt * wdt * dmax) << "v = " << v;
     EXPECT_NEAR(w.duration(), tc, wdt * wdt * tc) << "v = " << v;
     EXPECT_NEAR(s.vz.back(), v, wdt * wdt * v) << "elastic rebound";
-    std::printf("  v = %.1f m/s: delta_max %.4e m (theory %.4e), t_c %.4e s (theory %.4e)\n", v,
-                peak, dmax, w.duration(), tc);
+    std::printf("  v = %.1f m/s: delta_max %.4e m (theory %.4e), t_c %.4e s (theory %.4e)\n", v, peak, dmax,
+                w.duration(), tc);
   }
 }
 

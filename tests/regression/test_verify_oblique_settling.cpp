@@ -19,8 +19,8 @@ constexpr double kMu = 0.3;    // oblique_impact.json: floor friction
 constexpr double kNu = 0.3;    // oblique_impact.json: Poisson ratio
 
 struct Rebound {
-  double vt, vn;                      // impact velocity components (m/s), vn > 0 towards the wall
-  double vx, vz, wy;                  // after the impact
+  double vt, vn;                          // impact velocity components (m/s), vn > 0 towards the wall
+  double vx, vz, wy;                      // after the impact
   double e_n() const { return vz / vn; }  // measured normal restitution
 };
 
@@ -97,8 +97,8 @@ TEST(VerifyObliqueImpact, GrossSlidingMatchesRigidBodyImpulses) {
 // Barber & Fawcett 1976 describe the same effect). Hence only a loose check: the slip
 // ratio within 0.15 of that estimate (Hertzian, not harmonic, time dependence; Tsuji
 // damping; micro-slip at the end when mu fn -> 0, which grows with the angle: seen 0.55
-// at 5 deg, 0.48 at 10 deg), and v_t' between the rolling value and v_t. Angular momentum about the contact point gives v_t' = 5/7 v_t + 2/7 s' (up to the
-// lever-arm term above).
+// at 5 deg, 0.48 at 10 deg), and v_t' between the rolling value and v_t. Angular momentum about the contact
+// point gives v_t' = 5/7 v_t + 2/7 s' (up to the lever-arm term above).
 TEST(VerifyObliqueImpact, StickingRegimeNearRollingWithinMindlinCompliance) {
   const double ratio = std::sqrt(3.5 * 2 * (1 - kNu) / (2 - kNu));
   const double slip_estimate = std::cos(ratio * kPi);
@@ -110,9 +110,10 @@ TEST(VerifyObliqueImpact, StickingRegimeNearRollingWithinMindlinCompliance) {
     EXPECT_NEAR(slip, slip_estimate, 0.15) << deg << " deg";
     EXPECT_GT(r.vx / r.vt, 5.0 / 7.0) << deg;
     EXPECT_LT(r.vx / r.vt, 1.0) << deg;
-    std::printf("  %4.1f deg: v_t'/v_t = %.4f (rigid rolling 0.7143), exit slip %.3f v_t "
-                "(linear estimate %.3f)\n",
-                deg, r.vx / r.vt, slip, slip_estimate);
+    std::printf(
+        "  %4.1f deg: v_t'/v_t = %.4f (rigid rolling 0.7143), exit slip %.3f v_t "
+        "(linear estimate %.3f)\n",
+        deg, r.vx / r.vt, slip, slip_estimate);
   }
 }
 
@@ -128,12 +129,11 @@ TEST(VerifySettlingBed, ComesToRestInsideTheBox) {
   }
   ids += "]";
   const auto r = wbtest::run_scene("configs/verify/settling_bed.json", "settling",
-                                   {"effects.analysis[1].ids=" + ids,
-                                    "effects.analysis[1].every=0.05"});
+                                   {"effects.analysis[1].ids=" + ids, "effects.analysis[1].every=0.05"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto csv = wbtest::read_csv(r.dir / "energy.csv");
-  const auto kin = csv.column("kinetic"), rot = csv.column("rotational"),
-             pot = csv.column("potential"), t = csv.column("t");
+  const auto kin = csv.column("kinetic"), rot = csv.column("rotational"), pot = csv.column("potential"),
+             t = csv.column("t");
   ASSERT_GT(t.size(), 100u);
   const double released = pot.front() - pot.back();
   ASSERT_GT(released, 0.0);
@@ -181,8 +181,10 @@ TEST(VerifySettlingBed, ComesToRestInsideTheBox) {
   };
   const std::size_t ns = tr.begin()->second.size();
   EXPECT_NEAR(mean_z(ns - 1), mean_z(ns - 3), 1e-7) << "mean z still moving";
-  std::printf("  released %.4e J, final kinetic+rotational %.3e J, deepest wall overlap %.2e R (free-fall impact %.2e R)\n",
-              released, kin.back() + rot.back(), worst / kR, delta_fall / kR);
+  std::printf(
+      "  released %.4e J, final kinetic+rotational %.3e J, deepest wall overlap %.2e R (free-fall impact "
+      "%.2e R)\n",
+      released, kin.back() + rot.back(), worst / kR, delta_fall / kR);
 }
 
 }  // namespace

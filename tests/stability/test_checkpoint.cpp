@@ -36,8 +36,12 @@ json bed() {
           {"time", {{"dt", 5e-6}, {"end", 0.06}}},
           {"neighbour", {{"sort_every", 400}}},
           {"materials", {{"glass", {{"density", 2500}, {"diameter", 2e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", 400}, {"seed", 3},
-                          {"velocity", {0.1, 0, -0.3}}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "random_pack"},
+             {"count", 400},
+             {"seed", 3},
+             {"velocity", {0.1, 0, -0.3}}}}},
           {"walls", "box"},
           {"checkpoint", {{"every", 0.01}, {"keep", 2}}},
           {"effects",
@@ -167,8 +171,9 @@ TEST(Checkpoint, KilledDuringACheckpointWriteResumesBitwiseIdentical) {
   const auto again = resume(dir);
   ASSERT_EQ(again.exit_code, 0) << again.output;
   expect_same_outputs(reference(), dir);
-  EXPECT_NE(wbtest::read_json(dir / "summary.json").at("resumed_from").get<std::string>().find("ckpt_000000004000"),
-            std::string::npos);
+  EXPECT_NE(
+      wbtest::read_json(dir / "summary.json").at("resumed_from").get<std::string>().find("ckpt_000000004000"),
+      std::string::npos);
   // a complete run has nothing to resume
   const auto done = resume(dir);
   EXPECT_EQ(done.exit_code, 4) << done.output;
@@ -253,8 +258,9 @@ TEST(Checkpoint, ResumeWithOtherModelVersionsIsRefusedWithTheDifferences) {
   tamper("effects.contact.normal", "linear_spring_dashpot@0.9.0");
   auto refused = resume(dir, {"--allow-changed-diagnostics"});
   EXPECT_EQ(refused.exit_code, 2) << refused.output;
-  EXPECT_NE(refused.output.find("effects.contact.normal: the checkpoint was written with linear_spring_dashpot@0.9.0, "
-                                "this run would load linear_spring_dashpot@"),
+  EXPECT_NE(refused.output.find(
+                "effects.contact.normal: the checkpoint was written with linear_spring_dashpot@0.9.0, "
+                "this run would load linear_spring_dashpot@"),
             std::string::npos)
       << refused.output;
   tamper("effects.analysis[1]", "energy@0.1.0");
@@ -271,8 +277,9 @@ TEST(Checkpoint, ResumeWithOtherModelVersionsIsRefusedWithTheDifferences) {
 
 TEST(Checkpoint, ResumeWithoutCheckpointsOrArgumentsIsRefused) {
   const auto dir = wbtest::fresh_dir("ckpt_none");
-  const auto r = wbtest::run_wetbed({"run", std::string(WETBED_SOURCE_DIR) + "/configs/verify/normal_collision.json",
-                                     "--out", dir.string(), "--quiet", "--set", "time.end=1e-4"});
+  const auto r =
+      wbtest::run_wetbed({"run", std::string(WETBED_SOURCE_DIR) + "/configs/verify/normal_collision.json",
+                          "--out", dir.string(), "--quiet", "--set", "time.end=1e-4"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   fs::remove(dir / "summary.json");
   const auto none = resume(dir);
@@ -306,16 +313,26 @@ json fluid_scene() {
           {"time", {{"dt", 2e-5}, {"end", 0.04}}},
           {"neighbour", {{"sort_every", 300}}},
           {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "lattice"}, {"spacing", 3.05e-3}, {"jitter", 2e-5},
-                          {"seed", 5}, {"region", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.03}}}}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "lattice"},
+             {"spacing", 3.05e-3},
+             {"jitter", 2e-5},
+             {"seed", 5},
+             {"region", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.03}}}}}}},
           {"walls", "box"},
           {"checkpoint", {{"every", 0.01}, {"keep", 2}}},
-          {"fluid", {{"cells", {4, 1, 12}}, {"density", 1.2}, {"viscosity", 1.8e-5}, {"every", 4},
-                     {"void_fraction", "divided"},
-                     {"boundaries", {{"z_min", json::array({{{"x", {0, 0.015}}, {"velocity", 0.5}},
-                                                            {{"x", {0.015, 0.025}}, {"velocity", 25.0}},
-                                                            {{"x", {0.025, 0.04}}, {"velocity", 0.5}}})},
-                                     {"z_max", "pressure_outlet"}}}}},
+          {"fluid",
+           {{"cells", {4, 1, 12}},
+            {"density", 1.2},
+            {"viscosity", 1.8e-5},
+            {"every", 4},
+            {"void_fraction", "divided"},
+            {"boundaries",
+             {{"z_min", json::array({{{"x", {0, 0.015}}, {"velocity", 0.5}},
+                                     {{"x", {0.015, 0.025}}, {"velocity", 25.0}},
+                                     {{"x", {0.025, 0.04}}, {"velocity", 0.5}}})},
+              {"z_max", "pressure_outlet"}}}}},
           {"effects",
            {{"contact",
              {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
@@ -332,8 +349,11 @@ json fluid_scene() {
 
 // effects.cohesion of a law of plugins/cohesion, water-like, with lubrication
 json water(double fraction) {
-  return {{"model", "rabinovich"}, {"surface_tension", 0.0721}, {"contact_angle_deg", 30},
-          {"viscosity", 1e-3}, {"liquid", {{"fraction", fraction}}}};
+  return {{"model", "rabinovich"},
+          {"surface_tension", 0.0721},
+          {"contact_angle_deg", 30},
+          {"viscosity", 1e-3},
+          {"liquid", {{"fraction", fraction}}}};
 }
 
 // 250 wet beads poured into a box: bridges form and rupture between the checkpoints; the
@@ -344,8 +364,12 @@ json wet_scene() {
           {"time", {{"dt", 2e-5}, {"end", 0.05}}},
           {"neighbour", {{"sort_every", 200}}},
           {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", 250}, {"seed", 3},
-                          {"velocity", {0.1, -0.2, -0.3}}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "random_pack"},
+             {"count", 250},
+             {"seed", 3},
+             {"velocity", {0.1, -0.2, -0.3}}}}},
           {"walls", "box"},
           {"checkpoint", {{"every", 0.0125}, {"keep", 2}}},
           {"effects",
@@ -448,7 +472,8 @@ TEST(Checkpoint, ResumeWithAnotherThreadCountWarnsAndAgreesToRoundOff) {
   ASSERT_EQ(r.exit_code, 137) << r.output;
   const auto again = resume(dir, {"--threads", "1"});
   ASSERT_EQ(again.exit_code, 0) << again.output;
-  EXPECT_NE(again.output.find("resuming with 1 thread range(s) where the checkpoint had 2"), std::string::npos)
+  EXPECT_NE(again.output.find("resuming with 1 thread range(s) where the checkpoint had 2"),
+            std::string::npos)
       << again.output;
   const auto one = wbtest::fresh_dir("ckpt_threads_one");
   auto args = run_args(one, "pour");

@@ -24,27 +24,36 @@ json contact() {
 void expect_finite(const Simulation &sim, const std::string &what) {
   const ParticleStore &p = sim.particles();
   for (std::size_t a = 0; a < p.size(); ++a)
-    for (double v : {p.x[a], p.y[a], p.z[a], p.vx[a], p.vy[a], p.vz[a]}) ASSERT_TRUE(std::isfinite(v)) << what << " particle " << a;
+    for (double v : {p.x[a], p.y[a], p.z[a], p.vx[a], p.vy[a], p.vz[a]})
+      ASSERT_TRUE(std::isfinite(v)) << what << " particle " << a;
   const auto &g = sim.coupling()->gas();
   for (auto f : {g.ux(), g.uy(), g.uz(), g.p(), g.eps()})
     for (double v : f) ASSERT_TRUE(std::isfinite(v)) << what;
 }
 
 TEST(CouplingHard, JetAt45MetresPerSecondIntoAPackedBed) {
-  const json s = {
-      {"schema_version", 1},
-      {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.12}}}},
-      {"time", {{"dt", 2e-5}, {"end", 0.04}}},
-      {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
-      {"particles", {{{"material", "glass"}, {"insert", "lattice"}, {"spacing", 3.05e-3}, {"jitter", 2e-5},
-                      {"region", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.04}}}}}}},
-      {"walls", "box"},
-      {"fluid", {{"cells", {4, 1, 12}}, {"density", 1.2}, {"viscosity", 1.8e-5}, {"every", 5},
-                 {"boundaries", {{"z_min", json::array({{{"x", {0, 0.015}}, {"velocity", 0.5}},
-                                                        {{"x", {0.015, 0.025}}, {"velocity", 45.0}},
-                                                        {{"x", {0.025, 0.04}}, {"velocity", 0.5}}})},
-                                 {"z_max", "pressure_outlet"}}}}},
-      {"effects", {{"contact", contact()}, {"drag", {{"model", "beetstra"}}}}}};
+  const json s = {{"schema_version", 1},
+                  {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.12}}}},
+                  {"time", {{"dt", 2e-5}, {"end", 0.04}}},
+                  {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
+                  {"particles",
+                   {{{"material", "glass"},
+                     {"insert", "lattice"},
+                     {"spacing", 3.05e-3},
+                     {"jitter", 2e-5},
+                     {"region", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.04}}}}}}},
+                  {"walls", "box"},
+                  {"fluid",
+                   {{"cells", {4, 1, 12}},
+                    {"density", 1.2},
+                    {"viscosity", 1.8e-5},
+                    {"every", 5},
+                    {"boundaries",
+                     {{"z_min", json::array({{{"x", {0, 0.015}}, {"velocity", 0.5}},
+                                             {{"x", {0.015, 0.025}}, {"velocity", 45.0}},
+                                             {{"x", {0.025, 0.04}}, {"velocity", 0.5}}})},
+                      {"z_max", "pressure_outlet"}}}}},
+                  {"effects", {{"contact", contact()}, {"drag", {{"model", "beetstra"}}}}}};
   const Scene scene = wbtest::resolve(s);
   RunOptions opt;
   opt.threads = 1;
@@ -72,7 +81,8 @@ TEST(CouplingHard, CellAboveRandomClosePacking) {
   json pos = json::array();
   for (int i = 0; i < 5; ++i)
     for (int j = 0; j < 5; ++j)
-      for (int k = 0; k < 5; ++k) pos.push_back({0.0118 + 1.6e-3 * i, 0.0118 + 1.6e-3 * j, 0.0118 + 1.6e-3 * k});
+      for (int k = 0; k < 5; ++k)
+        pos.push_back({0.0118 + 1.6e-3 * i, 0.0118 + 1.6e-3 * j, 0.0118 + 1.6e-3 * k});
   const json s = {
       {"schema_version", 1},
       {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.04, 0.04}}}},
@@ -80,8 +90,14 @@ TEST(CouplingHard, CellAboveRandomClosePacking) {
       {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
       {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos}}}},
       {"walls", "box"},
-      {"fluid", {{"cells", {4, 4, 4}}, {"density", 1.2}, {"viscosity", 1.8e-5}, {"every", 2}, {"void_fraction", "pcm"},
-                 {"boundaries", {{"z_min", {{"type", "velocity_inlet"}, {"velocity", 1.0}}}, {"z_max", "pressure_outlet"}}}}},
+      {"fluid",
+       {{"cells", {4, 4, 4}},
+        {"density", 1.2},
+        {"viscosity", 1.8e-5},
+        {"every", 2},
+        {"void_fraction", "pcm"},
+        {"boundaries",
+         {{"z_min", {{"type", "velocity_inlet"}, {"velocity", 1.0}}}, {"z_max", "pressure_outlet"}}}}},
       {"effects", {{"contact", contact()}, {"drag", {{"model", "beetstra"}}}}}};
   const Scene scene = wbtest::resolve(s);
   RunOptions opt;
@@ -106,14 +122,26 @@ TEST(CouplingHard, ParticlesCrossingTheOutlet) {
       {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.03, 0.03, 0.06}}}},
       {"time", {{"dt", 2e-5}, {"end", 0.12}}},
       {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
-      {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", 150}, {"seed", 2},
-                      {"region", {{"lo", {0, 0, 0}}, {"hi", {0.03, 0.03, 0.03}}}}}}},
-      {"walls", json::array({{{"name", "floor"}, {"plane", "z_min"}}, {{"name", "left"}, {"plane", "x_min"}},
-                             {{"name", "right"}, {"plane", "x_max"}}, {{"name", "front"}, {"plane", "y_min"}},
-                             {{"name", "back"}, {"plane", "y_max"}}, {{"name", "top"}, {"plane", "z_max"}, {"outlet", true}}})},
-      {"fluid", {{"cells", {3, 3, 6}}, {"density", 1.2}, {"viscosity", 1.8e-5}, {"every", 5},
-                 {"initial_velocity", {0, 0, 20}},
-                 {"boundaries", {{"z_min", {{"type", "velocity_inlet"}, {"velocity", 20.0}}}, {"z_max", "pressure_outlet"}}}}},
+      {"particles",
+       {{{"material", "glass"},
+         {"insert", "random_pack"},
+         {"count", 150},
+         {"seed", 2},
+         {"region", {{"lo", {0, 0, 0}}, {"hi", {0.03, 0.03, 0.03}}}}}}},
+      {"walls", json::array({{{"name", "floor"}, {"plane", "z_min"}},
+                             {{"name", "left"}, {"plane", "x_min"}},
+                             {{"name", "right"}, {"plane", "x_max"}},
+                             {{"name", "front"}, {"plane", "y_min"}},
+                             {{"name", "back"}, {"plane", "y_max"}},
+                             {{"name", "top"}, {"plane", "z_max"}, {"outlet", true}}})},
+      {"fluid",
+       {{"cells", {3, 3, 6}},
+        {"density", 1.2},
+        {"viscosity", 1.8e-5},
+        {"every", 5},
+        {"initial_velocity", {0, 0, 20}},
+        {"boundaries",
+         {{"z_min", {{"type", "velocity_inlet"}, {"velocity", 20.0}}}, {"z_max", "pressure_outlet"}}}}},
       {"effects", {{"contact", contact()}, {"drag", {{"model", "beetstra"}}}}}};
   const Scene scene = wbtest::resolve(s);
   RunOptions opt;

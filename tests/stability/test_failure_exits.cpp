@@ -36,10 +36,11 @@ json nan_scene(int after) {
           {"time", {{"dt", 1e-6}, {"end", 1e-3}}},
           {"gravity", {0, 0, 0}},
           {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "list"},
-                          {"positions", {{-1.45e-3, 0, 0}, {1.45e-3, 0, 0}}}}}},
-          {"effects", {{"contact", {{"normal", {{"model", "nan_after"}, {"k", 1000}, {"after", after}}}}},
-                       {"analysis", {{{"model", "trajectory"}, {"every", 1e-5}, {"ids", {0, 1}}}}}}}};
+          {"particles",
+           {{{"material", "glass"}, {"insert", "list"}, {"positions", {{-1.45e-3, 0, 0}, {1.45e-3, 0, 0}}}}}},
+          {"effects",
+           {{"contact", {{"normal", {{"model", "nan_after"}, {"k", 1000}, {"after", after}}}}},
+            {"analysis", {{{"model", "trajectory"}, {"every", 1e-5}, {"ids", {0, 1}}}}}}}};
 }
 
 TEST(FailureExits, NonFiniteForceExitsThreeNamingStageModelParticlesAndStep) {
@@ -76,7 +77,7 @@ TEST(FailureExits, SameSceneWithoutNaNCompletes) {
 
 TEST(FailureExits, InvalidSceneExitsTwoListingEveryIssue) {
   json j = nan_scene(10);
-  j["time"]["dt"] = -1e-6;                        // must be > 0
+  j["time"]["dt"] = -1e-6;                       // must be > 0
   j["neighbour"] = {{"skn", 1e-4}};              // unknown key, did you mean skin
   j["particles"][0]["material"] = "glas";        // unknown material, did you mean glass
   j["effects"]["contact"]["normal"]["kk"] = 10;  // unknown model parameter
@@ -103,17 +104,20 @@ TEST(FailureExits, EarlierRunIsNotOverwrittenWithoutOverwrite) {
   const std::string traj = wbtest::read_text(first.dir / "trajectory.csv");
   const auto stamp = fs::last_write_time(first.dir / "summary.json");
   // same folder again, a different run, no --overwrite
-  const auto again = wbtest::run_wetbed({"run", std::string(WETBED_SOURCE_DIR) + "/configs/verify/wall_collision.json",
-                                         "--out", first.dir.string(), "--quiet", "--set", "time.end=3e-4"});
+  const auto again =
+      wbtest::run_wetbed({"run", std::string(WETBED_SOURCE_DIR) + "/configs/verify/wall_collision.json",
+                          "--out", first.dir.string(), "--quiet", "--set", "time.end=3e-4"});
   EXPECT_NE(again.exit_code, 0) << again.output;
-  EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << "should say how to proceed:\n" << again.output;
+  EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << "should say how to proceed:\n"
+                                                                 << again.output;
   EXPECT_EQ(wbtest::read_text(first.dir / "summary.json"), summary);
   EXPECT_EQ(wbtest::read_text(first.dir / "trajectory.csv"), traj);
   EXPECT_EQ(fs::last_write_time(first.dir / "summary.json"), stamp);
   EXPECT_FALSE(fs::exists(first.dir / "failure.json"));
   // with --overwrite it runs
-  const auto forced = wbtest::run_wetbed({"run", std::string(WETBED_SOURCE_DIR) + "/configs/verify/wall_collision.json",
-                                          "--out", first.dir.string(), "--quiet", "--overwrite", "--set", "time.end=3e-4"});
+  const auto forced =
+      wbtest::run_wetbed({"run", std::string(WETBED_SOURCE_DIR) + "/configs/verify/wall_collision.json",
+                          "--out", first.dir.string(), "--quiet", "--overwrite", "--set", "time.end=3e-4"});
   EXPECT_EQ(forced.exit_code, 0) << forced.output;
   EXPECT_NE(wbtest::read_text(first.dir / "trajectory.csv"), traj);
 }
@@ -127,7 +131,8 @@ void expect_no_temp_files(const fs::path &dir) {
 
 std::vector<std::string> run_args(const std::string &scene, const fs::path &out,
                                   const std::vector<std::string> &sets) {
-  std::vector<std::string> a{"run", std::string(WETBED_SOURCE_DIR) + "/" + scene, "--out", out.string(), "--quiet"};
+  std::vector<std::string> a{"run", std::string(WETBED_SOURCE_DIR) + "/" + scene, "--out", out.string(),
+                             "--quiet"};
   for (const auto &s : sets) {
     a.push_back("--set");
     a.push_back(s);
@@ -157,7 +162,8 @@ TEST(FailureExits, FullDiskDuringTheRunExitsFourNamingTheFile) {
 TEST(FailureExits, FileSizeLimitExitsFourInsteadOfDyingOnASignal) {
   const auto dir = wbtest::fresh_dir("fsize");
   const auto r = wbtest::run_wetbed(
-      run_args("configs/verify/normal_collision.json", dir, {"effects.analysis[0].every=1e-6"}), "ulimit -f 16;");
+      run_args("configs/verify/normal_collision.json", dir, {"effects.analysis[0].every=1e-6"}),
+      "ulimit -f 16;");
   EXPECT_EQ(r.exit_code, 4) << "killed by a signal? " << r.output;
   EXPECT_NE(r.output.find("File too large"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "summary.json"));

@@ -33,9 +33,11 @@ json binary(double sep, double v, double dt, double end, const json &normal) {
           {"time", {{"dt", dt}, {"end", end}}},
           {"gravity", {0, 0, 0}},
           {"materials", {{"glass", {{"density", kRho}, {"diameter", kD}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "list"},
-                          {"positions", {{-0.5 * sep, 0, 0}, {0.5 * sep, 0, 0}}},
-                          {"velocities", {{0.5 * v, 0, 0}, {-0.5 * v, 0, 0}}}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "list"},
+             {"positions", {{-0.5 * sep, 0, 0}, {0.5 * sep, 0, 0}}},
+             {"velocities", {{0.5 * v, 0, 0}, {-0.5 * v, 0, 0}}}}}},
           {"effects", {{"contact", {{"normal", normal}}}}}};
 }
 
@@ -103,7 +105,8 @@ TEST(HardContacts, RestitutionNearOneAndNearZeroStayFiniteAndAccurate) {
   for (double e : {1.0, 1.0 - 1e-9, 0.999, 0.01}) {
     const double z = zeta_of(e);
     const double tc = kPi / (std::sqrt(k / m_eff) * std::sqrt(1 - z * z)), dt = tc / 200;
-    const json normal = {{"model", "linear_spring_dashpot"}, {"k", k}, {"restitution", e}, {"tensile_clip", false}};
+    const json normal = {
+        {"model", "linear_spring_dashpot"}, {"k", k}, {"restitution", e}, {"tensile_clip", false}};
     const Outcome o = run(binary(kD + 1e-5, v, dt, 1e-5 / v + 3 * tc, normal));
     ASSERT_TRUE(o.finite);
     const double w0dt = std::sqrt(k / m_eff) * dt;
@@ -118,7 +121,8 @@ TEST(HardContacts, RestitutionNearOneAndNearZeroStayFiniteAndAccurate) {
 // overlap against the elastic Hertz value (damping only lowers it), rebound close to e.
 TEST(HardContacts, StiffHertzGlassBelowItsStepLimit) {
   const double E = 7e10, nu = 0.25, es = E / (2 * (1 - nu * nu)), r_eff = kR / 2, m_eff = kMass / 2;
-  const json normal = {{"model", "hertz"}, {"youngs_modulus", E}, {"poisson_ratio", nu}, {"restitution", 0.9}};
+  const json normal = {
+      {"model", "hertz"}, {"youngs_modulus", E}, {"poisson_ratio", nu}, {"restitution", 0.9}};
   // the kernel's own limit for this scene
   double dt_limit = 0;
   {

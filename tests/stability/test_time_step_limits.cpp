@@ -27,15 +27,23 @@ json column(double jet, int every, const std::string &coupling = "semi_implicit"
           {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.12}}}},
           {"time", {{"dt", 2e-5}, {"end", 2e-5}}},
           {"materials", {{"glass", {{"density", kRho}, {"diameter", kD}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "lattice"}, {"spacing", 3.05e-3},
-                          {"region", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.03}}}}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "lattice"},
+             {"spacing", 3.05e-3},
+             {"region", {{"lo", {0, 0, 0}}, {"hi", {0.04, 0.0099, 0.03}}}}}}},
           {"walls", "box"},
-          {"fluid", {{"cells", {4, 1, 12}}, {"density", kRhoG}, {"viscosity", kMu}, {"every", every},
-                     {"coupling", coupling},
-                     {"boundaries", {{"z_min", json::array({{{"x", {0, 0.015}}, {"velocity", 0.5}},
-                                                            {{"x", {0.015, 0.025}}, {"velocity", jet}},
-                                                            {{"x", {0.025, 0.04}}, {"velocity", 0.5}}})},
-                                     {"z_max", "pressure_outlet"}}}}},
+          {"fluid",
+           {{"cells", {4, 1, 12}},
+            {"density", kRhoG},
+            {"viscosity", kMu},
+            {"every", every},
+            {"coupling", coupling},
+            {"boundaries",
+             {{"z_min", json::array({{{"x", {0, 0.015}}, {"velocity", 0.5}},
+                                     {{"x", {0.015, 0.025}}, {"velocity", jet}},
+                                     {{"x", {0.025, 0.04}}, {"velocity", 0.5}}})},
+              {"z_max", "pressure_outlet"}}}}},
           {"effects",
            {{"contact",
              {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
@@ -53,9 +61,11 @@ RunResult run_scene(const json &scene, const std::string &tag) {
   const auto dir = wbtest::fresh_dir(tag);
   fs::create_directories(dir);
   std::ofstream(dir / "scene.json") << scene.dump(2);
-  RunResult R{wbtest::run_wetbed({"run", (dir / "scene.json").string(), "--out", (dir / "out").string(), "--quiet"}),
-        dir / "out", json()};
-  if (fs::exists(R.out / "summary.json")) R.time_step = wbtest::read_json(R.out / "summary.json").at("time_step");
+  RunResult R{
+      wbtest::run_wetbed({"run", (dir / "scene.json").string(), "--out", (dir / "out").string(), "--quiet"}),
+      dir / "out", json()};
+  if (fs::exists(R.out / "summary.json"))
+    R.time_step = wbtest::read_json(R.out / "summary.json").at("time_step");
   return R;
 }
 
@@ -113,8 +123,8 @@ TEST(TimeStepLimits, GasCflOverTheLimitExitsTwoNamingIt) {
 // guard of 1e-4 brings it below dt_gas = 5 * 2e-5 s.
 TEST(TimeStepLimits, ParticleRelaxationTimeFromTheClosureAndOverItExitsTwo) {
   const double eps = 0.4, slip = 30 / eps, re = kRhoG * eps * kD * slip / kMu;
-  const auto ev = wbtest::run_wetbed({"eval", "drag", "beetstra", "--set", "eps=" + wbtest::num(eps), "--set",
-                                      "re=" + wbtest::num(re)});
+  const auto ev = wbtest::run_wetbed(
+      {"eval", "drag", "beetstra", "--set", "eps=" + wbtest::num(eps), "--set", "re=" + wbtest::num(re)});
   ASSERT_EQ(ev.exit_code, 0) << ev.output;
   const double f_hat = json::parse(ev.output.substr(ev.output.find('{'))).at("f_hat").get<double>();
   const double m = kRho * std::numbers::pi / 6 * kD * kD * kD;
@@ -142,7 +152,8 @@ TEST(TimeStepLimits, ExplicitCouplingOverTheGasRelaxationTimeExitsTwo) {
   ASSERT_NE(g, nullptr) << ok.time_step.dump(2);
   ASSERT_NE(p, nullptr);
   const double eps = 0.4;
-  EXPECT_NEAR(g->at("time_scale").get<double>(), p->at("time_scale").get<double>() * kRhoG * eps / (kRho * (1 - eps)),
+  EXPECT_NEAR(g->at("time_scale").get<double>(),
+              p->at("time_scale").get<double>() * kRhoG * eps / (kRho * (1 - eps)),
               1e-9 * g->at("time_scale").get<double>());
   expect_refused_then_allowed(column(30, 5, "explicit"), "gas_relaxation", "semi_implicit", "dt_taug_over");
 }

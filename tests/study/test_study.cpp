@@ -80,15 +80,17 @@ json base_study() {
           {"description", "restitution 0.5 against 0.9"},
           {"scene", kScene},
           {"set", {{"time.end", 1e-3}}},
-          {"variants", {{{"name", "e05"}, {"set", {{"effects.contact.normal.restitution", 0.5}}}},
-                        {{"name", "e09"}, {"group", "e"}, {"set", {"effects.contact.normal.restitution=0.9"}}}}},
+          {"variants",
+           {{{"name", "e05"}, {"set", {{"effects.contact.normal.restitution", 0.5}}}},
+            {{"name", "e09"}, {"group", "e"}, {"set", {"effects.contact.normal.restitution=0.9"}}}}},
           {"reference", "e05"}};
 }
 
 TEST(Study, TwoVariantsGiveTwoRunFoldersAndATableOfObservablesCostAndErrors) {
   const fs::path study = write_study("study_two", base_study());
   const fs::path out = study.parent_path() / "out";
-  const auto r = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--jobs", "2", "--quiet"});
+  const auto r =
+      wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--jobs", "2", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   json summary[2];
   for (int k = 0; k < 2; ++k) {
@@ -122,7 +124,8 @@ TEST(Study, TwoVariantsGiveTwoRunFoldersAndATableOfObservablesCostAndErrors) {
     EXPECT_EQ(std::stod(t.at(k, "steps")), s["steps"].get<double>());
     EXPECT_GT(std::stod(t.at(k, "cpu_seconds [s]")), 0.0);  // the run process's own CPU time
     EXPECT_TRUE(t.has("stage.contact.normal [s]"));
-    EXPECT_NEAR(std::stod(t.at(k, "stage.contact.normal [s]")), s["stages"]["contact.normal"]["seconds"].get<double>(), 1e-9);
+    EXPECT_NEAR(std::stod(t.at(k, "stage.contact.normal [s]")),
+                s["stages"]["contact.normal"]["seconds"].get<double>(), 1e-9);
   }
   // every numeric observable of the runs, and its error against e05 as computed here
   int checked = 0;
@@ -145,7 +148,8 @@ TEST(Study, TwoVariantsGiveTwoRunFoldersAndATableOfObservablesCostAndErrors) {
   EXPECT_GT(std::fabs(std::stod(t.at(1, "energy.final_total rel_err"))), 0.1);
 
   const std::string md = wbtest::read_text(out / "study.md");
-  for (const char *s : {"e05", "e09", "## Cost", "## Observables", "energy.final_total", "reference variant `e05`"})
+  for (const char *s :
+       {"e05", "e09", "## Cost", "## Observables", "energy.final_total", "reference variant `e05`"})
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
   const json sj = wbtest::read_json(out / "study.json");
   EXPECT_EQ(sj["reference"], "e05");
@@ -208,15 +212,18 @@ TEST(Study, ProductAndSweepExpandToNamedVariants) {
   j.erase("variants");
   j.erase("reference");
   j["product"] = {{{"name", "e"}, {"path", "effects.contact.normal.restitution"}, {"values", {0.5, 0.9}}},
-                  {{"name", "clip"}, {"levels", {{{"name", "clip"}, {"set", {{"effects.contact.normal.tensile_clip", true}}}},
-                                                 {{"name", "noclip"}}}}}};
+                  {{"name", "clip"},
+                   {"levels",
+                    {{{"name", "clip"}, {"set", {{"effects.contact.normal.tensile_clip", true}}}},
+                     {{"name", "noclip"}}}}}};
   auto r = wbtest::run_wetbed({"study", write_study("study_product", j).string(), "--print"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char *n : {"e-0.5_clip", "e-0.5_noclip", "e-0.9_clip", "e-0.9_noclip", "4 variant(s)"})
     EXPECT_NE(r.output.find(n), std::string::npos) << n << "\n" << r.output;
 
   // the object shorthand: labels are the values
-  j["product"] = {{"effects.contact.normal.restitution", {0.5, 0.9}}, {"effects.contact.normal.k", {1000, 2000}}};
+  j["product"] = {{"effects.contact.normal.restitution", {0.5, 0.9}},
+                  {"effects.contact.normal.k", {1000, 2000}}};
   r = wbtest::run_wetbed({"study", write_study("study_short", j).string(), "--print"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char *n : {"1000_0.5", "2000_0.9", "4 variant(s)"})
@@ -229,9 +236,11 @@ TEST(Study, ProductAndSweepExpandToNamedVariants) {
   j["reference"] = "dt-5e-07";
   r = wbtest::run_wetbed({"study", write_study("study_sweep", j).string(), "--print"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char *n : {"base", "dt-5e-07", "k-500", "k-2000", "4 variant(s), reference dt-5e-07, default base"})
+  for (const char *n :
+       {"base", "dt-5e-07", "k-500", "k-2000", "4 variant(s), reference dt-5e-07, default base"})
     EXPECT_NE(r.output.find(n), std::string::npos) << n << "\n" << r.output;
-  EXPECT_EQ(r.output.find("dt-1e-06"), std::string::npos) << "dt = 1e-6 is the base scene's step\n" << r.output;
+  EXPECT_EQ(r.output.find("dt-1e-06"), std::string::npos) << "dt = 1e-6 is the base scene's step\n"
+                                                          << r.output;
 }
 
 // A variant's "set" object is applied in natural order, so "analysis[9]" comes before
@@ -265,19 +274,19 @@ TEST(Study, OnlyRunsTheNamedVariantsAndNamesUnknownOnes) {
 
 TEST(Study, EveryProblemIsReportedWithItsPathBeforeAnythingRuns) {
   json j = base_study();
-  j["varients"] = json::array();                                              // typo of a study key
-  j["variants"][1]["set"] = {{"effects.contact.normal.restitutoin", 0.9}};    // typo of a scene key
-  j["variants"].push_back({{"name", "e05"}});                                 // a name used twice
-  j["variants"].push_back({{"name", "bad/name"}});                            // not a folder name
+  j["varients"] = json::array();                                            // typo of a study key
+  j["variants"][1]["set"] = {{"effects.contact.normal.restitutoin", 0.9}};  // typo of a scene key
+  j["variants"].push_back({{"name", "e05"}});                               // a name used twice
+  j["variants"].push_back({{"name", "bad/name"}});                          // not a folder name
   j["variants"].push_back({{"name", "big_e"}, {"set", {{"effects.contact.normal.restitution", 2}}}});
   j["reference"] = "e5";
   const fs::path study = write_study("study_invalid", j);
   const fs::path out = study.parent_path() / "out";
   const auto r = wbtest::run_wetbed({"study", study.string(), "--out", out.string()});
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  for (const char *s : {"varients: unknown key 'varients'; did you mean 'variants'?",
-                        "variant name 'e05' is used twice", "variants[3].name", "letters, digits",
-                        "reference: no variant is named 'e5'; did you mean 'e05'?"})
+  for (const char *s :
+       {"varients: unknown key 'varients'; did you mean 'variants'?", "variant name 'e05' is used twice",
+        "variants[3].name", "letters, digits", "reference: no variant is named 'e5'; did you mean 'e05'?"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   EXPECT_FALSE(fs::exists(out)) << "nothing may run or be written for an invalid study";
 
@@ -286,11 +295,13 @@ TEST(Study, EveryProblemIsReportedWithItsPathBeforeAnythingRuns) {
   j["variants"][1]["set"] = {{"effects.contact.normal.restitutoin", 0.9}};
   j["variants"].push_back({{"name", "big_e"}, {"set", {{"effects.contact.normal.restitution", 2}}}});
   j["variants"].push_back({{"name", "no_such"}, {"unset", {"effects.contact.rolling"}}});
-  const auto r2 = wbtest::run_wetbed({"study", write_study("study_invalid2", j).string(), "--out", out.string()});
+  const auto r2 =
+      wbtest::run_wetbed({"study", write_study("study_invalid2", j).string(), "--out", out.string()});
   EXPECT_EQ(r2.exit_code, 2) << r2.output;
-  for (const char *s : {"variant 'e09' (variants[1]) -> effects.contact.normal.restitutoin: unknown parameter",
-                        "did you mean 'restitution'?", "variant 'big_e' (variants[2]) -> effects.contact.normal.restitution",
-                        "must be in (0, 1]", "variant 'no_such' (variants[3]) -> effects.contact.rolling: unset"})
+  for (const char *s :
+       {"variant 'e09' (variants[1]) -> effects.contact.normal.restitutoin: unknown parameter",
+        "did you mean 'restitution'?", "variant 'big_e' (variants[2]) -> effects.contact.normal.restitution",
+        "must be in (0, 1]", "variant 'no_such' (variants[3]) -> effects.contact.rolling: unset"})
     EXPECT_NE(r2.output.find(s), std::string::npos) << s << "\n" << r2.output;
   EXPECT_FALSE(fs::exists(out));
 }
@@ -299,9 +310,11 @@ TEST(Study, EveryProblemIsReportedWithItsPathBeforeAnythingRuns) {
 TEST(Study, AFailingVariantIsReportedAndTheOthersRun) {
   json j = base_study();
   // nan_after (tests/stability): a linear spring whose force turns NaN at its first call
-  j["variants"].push_back({{"name", "poisoned"},
-                           {"set", {{"plugins.search_paths", {WB_STABILITY_PLUGIN_DIR}},
-                                    {"effects.contact.normal", {{"model", "nan_after"}, {"k", 1000}, {"after", 0}}}}}});
+  j["variants"].push_back(
+      {{"name", "poisoned"},
+       {"set",
+        {{"plugins.search_paths", {WB_STABILITY_PLUGIN_DIR}},
+         {"effects.contact.normal", {{"model", "nan_after"}, {"k", 1000}, {"after", 0}}}}}});
   const fs::path study = write_study("study_fail", j);
   const fs::path out = study.parent_path() / "out";
   const auto r = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--quiet"});

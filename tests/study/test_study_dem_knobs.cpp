@@ -17,8 +17,9 @@ namespace fs = std::filesystem;
 
 TEST(StudyDemKnobs, RunsEveryVariantAndPlotsCostAgainstError) {
   const fs::path out = wbtest::fresh_dir("study_dem_knobs");
-  const auto r = wbtest::run_wetbed({"study", std::string(WETBED_SOURCE_DIR) + "/configs/studies/dem_knobs.json",
-                                     "--out", out.string(), "--quiet"});
+  const auto r =
+      wbtest::run_wetbed({"study", std::string(WETBED_SOURCE_DIR) + "/configs/studies/dem_knobs.json",
+                          "--out", out.string(), "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = wbtest::read_json(out / "study.json");
   ASSERT_EQ(s["reference"], "dt-2.5e-06");
@@ -34,7 +35,8 @@ TEST(StudyDemKnobs, RunsEveryVariantAndPlotsCostAgainstError) {
   for (const auto &[name, v] : by_name) EXPECT_LT(std::fabs(v["errors"][obs].get<double>()), 0.1) << name;
   EXPECT_GT(std::fabs(by_name.at("seed-12")["errors"][obs].get<double>()), 0.0);
   // the cost axis: eight times the steps at an eighth of the step
-  EXPECT_EQ(by_name.at("dt-2.5e-06")["cost"]["steps"].get<double>(), 8 * by_name.at("base")["cost"]["steps"].get<double>());
+  EXPECT_EQ(by_name.at("dt-2.5e-06")["cost"]["steps"].get<double>(),
+            8 * by_name.at("base")["cost"]["steps"].get<double>());
   const std::string plots = (out / "plots").string();
   const std::string cmd = "/usr/bin/python3 " + std::string(WETBED_SOURCE_DIR) + "/tools/accuracy_cost.py " +
                           wbtest::shell_quote(out.string()) + " --out " + wbtest::shell_quote(plots);

@@ -49,9 +49,10 @@ TEST(Tang2017Compare, TableRatiosBedWeightAndTrends) {
   const fs::path dir = wbtest::fresh_dir("tang_compare");
   write_run(dir / "dry", 1100.0, 40.0, 0.20, 0.80, 0.05);
   write_run(dir / "wet1", 1000.0, 60.0, 0.26, 0.85, 0.03);  // Lacey rises: not the paper's trend
-  const std::string cmd = python() + " " + WETBED_SOURCE_DIR + "/tools/tang2017_compare.py --run dry=" +
-                          (dir / "dry").string() + " --run wet1=" + (dir / "wet1").string() + " --out " +
-                          (dir / "cmp").string() + " > " + (dir / "log.txt").string() + " 2>&1";
+  const std::string cmd = python() + " " + WETBED_SOURCE_DIR +
+                          "/tools/tang2017_compare.py --run dry=" + (dir / "dry").string() +
+                          " --run wet1=" + (dir / "wet1").string() + " --out " + (dir / "cmp").string() +
+                          " > " + (dir / "log.txt").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << wbtest::read_text(dir / "log.txt");
   const std::string md = wbtest::read_text(dir / "cmp" / "tang2017_single.md");
   auto row = [&](const std::string &start) {

@@ -42,21 +42,23 @@ inline std::vector<std::string> coupled_issues(const nlohmann::json &scene) {
 // `count` glass beads of 2 mm, the test drag closure.
 inline nlohmann::json coupled_scene(int count = 200) {
   using nlohmann::json;
-  return {{"schema_version", 1},
-          {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.02, 0.01, 0.04}}}},
-          {"time", {{"dt", 2e-5}, {"end", 1e-3}}},
-          {"materials", {{"glass", {{"density", 2500}, {"diameter", 2e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", count}, {"seed", 3}}}},
-          {"walls", "box"},
-          {"fluid",
-           {{"cells", {4, 2, 8}},
-            {"density", 1.2},
-            {"viscosity", 1.8e-5},
-            {"every", 5},
-            {"boundaries", {{"z_min", {{"type", "velocity_inlet"}, {"velocity", 0.5}}}, {"z_max", "pressure_outlet"}}}}},
-          {"effects",
-           {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}}}},
-            {"drag", {{"model", "test_drag"}, {"mode", "re_linear"}, {"value", 2.0}}}}}};
+  return {
+      {"schema_version", 1},
+      {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.02, 0.01, 0.04}}}},
+      {"time", {{"dt", 2e-5}, {"end", 1e-3}}},
+      {"materials", {{"glass", {{"density", 2500}, {"diameter", 2e-3}}}}},
+      {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", count}, {"seed", 3}}}},
+      {"walls", "box"},
+      {"fluid",
+       {{"cells", {4, 2, 8}},
+        {"density", 1.2},
+        {"viscosity", 1.8e-5},
+        {"every", 5},
+        {"boundaries",
+         {{"z_min", {{"type", "velocity_inlet"}, {"velocity", 0.5}}}, {"z_max", "pressure_outlet"}}}}},
+      {"effects",
+       {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}}}},
+        {"drag", {{"model", "test_drag"}, {"mode", "re_linear"}, {"value", 2.0}}}}}};
 }
 
 }  // namespace wbtest

@@ -176,7 +176,7 @@ TEST(AnalysisBedHeight, LayeredPackingGivesItsTop) {
   State s3 = lattice(7);
   d3.analyze(s3.sync());
   d3.finish(s3.sync());
-  EXPECT_NEAR(Csv(d3.dir() / "bed_height.csv")["height [m]"][0] , 0.065 + 0.01 * (phi - 0.3) / phi, 1e-14);
+  EXPECT_NEAR(Csv(d3.dir() / "bed_height.csv")["height [m]"][0], 0.065 + 0.01 * (phi - 0.3) / phi, 1e-14);
 }
 
 TEST(AnalysisCirculationRate, CounterCurrentPartsOfAKnownCirculation) {

@@ -19,8 +19,7 @@ Budget budget(const State &s) {
   for (size_t k = 0; k < s.id.size(); ++k) {
     b.kin += 0.5 * s.mass[k] * (s.vx[k] * s.vx[k] + s.vy[k] * s.vy[k] + s.vz[k] * s.vz[k]);
     b.rot += 0.5 * s.inertia[k] * (s.wx[k] * s.wx[k] + s.wy[k] * s.wy[k] + s.wz[k] * s.wz[k]);
-    b.pot -= s.mass[k] * (s.v.gravity[0] * s.x[k] + s.v.gravity[1] * s.y[k] +
-                          s.v.gravity[2] * s.z[k]);
+    b.pot -= s.mass[k] * (s.v.gravity[0] * s.x[k] + s.v.gravity[1] * s.y[k] + s.v.gravity[2] * s.z[k]);
   }
   b.el = s.v.elastic_energy;
   return b;
@@ -59,8 +58,8 @@ TEST(AnalysisEnergy, HandComputedBudget) {
   obs = run.analyze(s.sync());
 
   s.v.step = 200, s.v.time = 2e-3;
-  s.vz[0] = -6;  // 36
-  s.z[0] = 0;    // 0
+  s.vz[0] = -6;            // 36
+  s.z[0] = 0;              // 0
   s.v.elastic_energy = 2;  // total 38, dissipated 61 + 3 - 38 = 26, drift 23/61
   s.v.final_call = 1;
   obs = run.analyze(s.sync());
@@ -69,9 +68,8 @@ TEST(AnalysisEnergy, HandComputedBudget) {
   const auto l = lines(slurp(run.dir() / "energy.csv"));
   ASSERT_EQ(l.size(), 4u);
   EXPECT_EQ(l[0], "t,kinetic,rotational,potential,elastic,total,dissipated");
-  const std::vector<std::vector<double>> want = {{0, 25, 1, 30, 5, 61, 0},
-                                                 {1e-3, 25, 0, 5, 0, 30, 34},
-                                                 {2e-3, 36, 0, 0, 2, 38, 26}};
+  const std::vector<std::vector<double>> want = {
+      {0, 25, 1, 30, 5, 61, 0}, {1e-3, 25, 0, 5, 0, 30, 34}, {2e-3, 36, 0, 0, 2, 38, 26}};
   for (size_t r = 0; r < want.size(); ++r) {
     const auto got = row_values(l[r + 1]);
     ASSERT_EQ(got.size(), 7u) << l[r + 1];
@@ -124,8 +122,8 @@ TEST(AnalysisEnergy, SumsOverParticlesMatchTheFormulas) {
   expect_close(obs.at("max_relative_drift").get<double>(), max_drift, "drift");
   expect_close(obs.at("initial_total").get<double>(), total0, "initial_total");
   expect_close(obs.at("final_total").get<double>(), b.back().total(), "final_total");
-  expect_close(obs.at("final_dissipated").get<double>(),
-               total0 + work.back() - b.back().total(), "final_dissipated");
+  expect_close(obs.at("final_dissipated").get<double>(), total0 + work.back() - b.back().total(),
+               "final_dissipated");
 }
 
 // A schedule that starts late: work done before the first call is not counted as

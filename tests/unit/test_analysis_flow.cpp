@@ -26,8 +26,8 @@ TEST(AnalysisVelocityProfiles, BinMeansStdAndCountsFromTheDefinition) {
   const double xs[8] = {0.01, 0.02, 0.07, 0.12, 0.13, 0.06, 0.01, 0.149};
   const double zs[8] = {0.052, 0.047, 0.0549, 0.101, 0.098, 0.30, 0.0999, 0.05};
   for (size_t k = 0; k < 8; ++k) s.x[k] = xs[k], s.z[k] = zs[k], s.y[k] = 0.001 * static_cast<double>(k);
-  Diag d("velocity_profiles", {{"heights", {0.05, 0.10}}, {"band", 0.01}, {"bins", 3},
-                               {"average_start", 0.01}});
+  Diag d("velocity_profiles",
+         {{"heights", {0.05, 0.10}}, {"band", 0.01}, {"bins", 3}, {"average_start", 0.01}});
   // sample 0 at t = 0 is before average_start: it must not count
   for (size_t k = 0; k < 8; ++k) s.vz[k] = 1e3, s.vx[k] = 1e3;
   d.analyze(s.sync());
@@ -44,13 +44,11 @@ TEST(AnalysisVelocityProfiles, BinMeansStdAndCountsFromTheDefinition) {
   EXPECT_EQ(obs.at("samples").get<int>(), 2);
 
   // expected: members of (height, bin)
-  const std::vector<std::vector<size_t>> members = {
-      {0, 1}, {2}, {7},  // z = 0.05: bins 0, 1, 2
-      {6}, {}, {3, 4}};  // z = 0.10
+  const std::vector<std::vector<size_t>> members = {{0, 1}, {2}, {7},      // z = 0.05: bins 0, 1, 2
+                                                    {6},    {},  {3, 4}};  // z = 0.10
   const Csv c(d.dir() / "velocity_profiles_profile.csv");
-  EXPECT_EQ(c.header, (std::vector<std::string>{"height [m]", "x [m]", "vz_mean [m/s]",
-                                                "vz_std [m/s]", "vx_mean [m/s]",
-                                                "vx_std [m/s]", "samples [1]"}));
+  EXPECT_EQ(c.header, (std::vector<std::string>{"height [m]", "x [m]", "vz_mean [m/s]", "vz_std [m/s]",
+                                                "vx_mean [m/s]", "vx_std [m/s]", "samples [1]"}));
   ASSERT_EQ(c.rows, 6u);
   for (size_t row = 0; row < 6; ++row) {
     SCOPED_TRACE(row);
@@ -102,7 +100,8 @@ TEST(AnalysisMassFlux, CellFluxIsSumOfMomentaOverCellVolume) {
   };
   for (int call = 0; call < 3; ++call) {
     s.v.step = static_cast<uint64_t>(call * 10), s.v.time = 1e-4 * call;
-    for (size_t k = 0; k < 6; ++k) s.vx[k] = vel(k, call, 0), s.vy[k] = vel(k, call, 1), s.vz[k] = vel(k, call, 2);
+    for (size_t k = 0; k < 6; ++k)
+      s.vx[k] = vel(k, call, 0), s.vy[k] = vel(k, call, 1), s.vz[k] = vel(k, call, 2);
     d.analyze(s.sync());
   }
   s.v.step = 100, s.v.time = 1e-3;
@@ -138,7 +137,8 @@ TEST(AnalysisMassFlux, CellFluxIsSumOfMomentaOverCellVolume) {
   // layer flows: sum of positive / negative flux_z times the cell's cross-section
   for (size_t layer = 0; layer < 2; ++layer) {
     double up = 0, down = 0;
-    for (size_t ix = 0; ix < 3; ++ix) (fz[ix + 3 * layer] > 0 ? up : down) += fz[ix + 3 * layer] * 0.05 * 0.02;
+    for (size_t ix = 0; ix < 3; ++ix)
+      (fz[ix + 3 * layer] > 0 ? up : down) += fz[ix + 3 * layer] * 0.05 * 0.02;
     const auto &o = obs.at("profiles")[layer];
     EXPECT_NEAR(o.at("up_flow").get<double>(), up, 1e-15);
     EXPECT_NEAR(o.at("down_flow").get<double>(), down, 1e-15);
@@ -166,8 +166,7 @@ State four_plus_one(double ux, double uz, double a, double b) {
 }  // namespace
 
 TEST(AnalysisGranularTemperature, ExactFluctuationEnergyAboutTheCellMean) {
-  Diag d("granular_temperature",
-         {{"cells", {2, 1, 1}}, {"phi_bins", 5}, {"phi_max", 0.01}, {"vtr", true}});
+  Diag d("granular_temperature", {{"cells", {2, 1, 1}}, {"phi_bins", 5}, {"phi_max", 0.01}, {"vtr", true}});
   // a fast mean flow (40 m/s) must not cost digits: theta = (2a^2 + 2b^2) / (3 * 4)
   const double a1 = 0.3, b1 = 0.1, a2 = 0.05, b2 = 0.2;
   State s = four_plus_one(40.0, -12.0, a1, b1);

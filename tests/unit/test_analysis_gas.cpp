@@ -42,12 +42,14 @@ struct GasState {
     v.gas_cells[0] = nx, v.gas_cells[1] = ny, v.gas_cells[2] = nz;
     for (int d = 0; d < 3; ++d) v.gas_lo[d] = 0, v.gas_dx[d] = dx(d);
     v.gas_density = 1.2, v.gas_viscosity = 1.8e-5;
-    v.gas_eps = eps.data(), v.gas_p = p.data(), v.gas_ux = ux.data(), v.gas_uy = uy.data(), v.gas_uz = uz.data();
+    v.gas_eps = eps.data(), v.gas_p = p.data(), v.gas_ux = ux.data(), v.gas_uy = uy.data(),
+    v.gas_uz = uz.data();
     v.drag_fx = drag_fx.data(), v.drag_fy = drag_fy.data(), v.drag_fz = drag_fz.data();
     v.pgrad_fx = pgrad_fx.data(), v.pgrad_fy = pgrad_fy.data(), v.pgrad_fz = pgrad_fz.data();
     v.particle_eps = particle_eps.data();
     v.contact_fx = contact_fx.data(), v.contact_fy = contact_fy.data(), v.contact_fz = contact_fz.data();
-    v.cohesion_fx = cohesion_fx.data(), v.cohesion_fy = cohesion_fy.data(), v.cohesion_fz = cohesion_fz.data();
+    v.cohesion_fx = cohesion_fx.data(), v.cohesion_fy = cohesion_fy.data(),
+    v.cohesion_fz = cohesion_fz.data();
     return v;
   }
   void at(uint64_t step, double dt) {
@@ -167,7 +169,8 @@ TEST(AnalysisPressureDrop, UnevenSamplesAreResampledNotRejected) {
     step += k % 2 ? 4 : 3;
   }
   EXPECT_TRUE(obs.at("resampled").get<bool>());
-  EXPECT_NEAR(obs.at("dominant_frequency").get<double>(), 5.0, obs.at("frequency_resolution").get<double>() / 2);
+  EXPECT_NEAR(obs.at("dominant_frequency").get<double>(), 5.0,
+              obs.at("frequency_resolution").get<double>() / 2);
   EXPECT_NEAR(obs.at("mean_dp").get<double>(), 100.0, 0.1);
 }
 
@@ -337,12 +340,15 @@ TEST(AnalysisGridVtk, RealVtkReaderReadsGasAndAveragedParticleFields) {
       "    r.Update()\n"
       "    g = r.GetOutput()\n"
       "    cd = g.GetCellData()\n"
-      "    arrays = {cd.GetArrayName(i): [list(cd.GetArray(i).GetTuple(t)) for t in range(cd.GetArray(i).GetNumberOfTuples())] for i in range(cd.GetNumberOfArrays())}\n"
-      "    out.append({'t': float(ds.get('timestep')), 'dims': list(g.GetDimensions()), 'bounds': list(g.GetBounds()), 'cells': g.GetNumberOfCells(), 'arrays': arrays})\n"
+      "    arrays = {cd.GetArrayName(i): [list(cd.GetArray(i).GetTuple(t)) for t in "
+      "range(cd.GetArray(i).GetNumberOfTuples())] for i in range(cd.GetNumberOfArrays())}\n"
+      "    out.append({'t': float(ds.get('timestep')), 'dims': list(g.GetDimensions()), 'bounds': "
+      "list(g.GetBounds()), 'cells': g.GetNumberOfCells(), 'arrays': arrays})\n"
       "print(json.dumps(out))\n";
   const fs::path py = run.dir() / "read.py";
   std::ofstream(py) << script;
-  const auto [rc, text] = run_command(python() + " '" + py.string() + "' '" + (run.dir() / "grid" / "grid.pvd").string() + "' 2>&1");
+  const auto [rc, text] = run_command(python() + " '" + py.string() + "' '" +
+                                      (run.dir() / "grid" / "grid.pvd").string() + "' 2>&1");
   ASSERT_EQ(rc, 0) << "the VTK reader failed (python3-vtk9 for " << python() << "): " << text;
   const auto j = nlohmann::json::parse(text);
   ASSERT_EQ(j.size(), 3u);
@@ -360,7 +366,8 @@ TEST(AnalysisGridVtk, RealVtkReaderReadsGasAndAveragedParticleFields) {
     EXPECT_NEAR(a.at("void_fraction_mean")[c][0].get<double>(), e + 0.1, 1e-12);
     EXPECT_NEAR(a.at("solids_fraction_mean")[c][0].get<double>(), 1 - e - 0.1, 1e-12);
     EXPECT_NEAR(a.at("pressure")[c][0].get<double>(), 10.0 * static_cast<double>(c), 1e-12);
-    EXPECT_EQ(a.at("gas_velocity")[c], (nlohmann::json{static_cast<double>(c), -1.0, 0.5 * static_cast<double>(c)}));
+    EXPECT_EQ(a.at("gas_velocity")[c],
+              (nlohmann::json{static_cast<double>(c), -1.0, 0.5 * static_cast<double>(c)}));
     EXPECT_EQ(a.at("particle_count")[c][0].get<double>(), c == c1 ? 2.0 : c == c2 ? 1.0 : 0.0);
   }
   // mass-weighted: cell c1 (m 1 at (1,0,4), m 3 at (2,0,0)) -> (7/4, 0, 1)
@@ -382,8 +389,8 @@ TEST(AnalysisForces, MeansPerParticleCellAndSolidsFractionBin) {
   g.s.mass = {1e-3, 1e-3, 2e-3, 2e-3};
   g.s.v.gravity[2] = -10;
   g.particle_eps = {0.43, 0.43, 0.88, 0.88};  // phi 0.57 (bin 11 of 13 over [0, 0.65]) and 0.12 (bin 2)
-  g.contact_fx = {3, 0, 0, 0}, g.contact_fy = {4, 0, 0, 0};            // |F| 5, 0, 0, 0
-  g.cohesion_fz = {-1, -1, -2, -2};                                    // 1, 1, 2, 2
+  g.contact_fx = {3, 0, 0, 0}, g.contact_fy = {4, 0, 0, 0};  // |F| 5, 0, 0, 0
+  g.cohesion_fz = {-1, -1, -2, -2};                          // 1, 1, 2, 2
   g.drag_fz = {0.02, 0.02, 0.04, 0.04};
   g.pgrad_fz = {0.001, 0.001, 0.001, 0.003};
   ModelRun run("forces");

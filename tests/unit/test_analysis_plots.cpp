@@ -12,9 +12,9 @@
 
 namespace {
 
-const std::vector<std::string> kModels = {"velocity_profiles", "mass_flux",
-                                          "granular_temperature", "lacey_mixing",
-                                          "bed_height", "circulation_rate", "collisions"};
+const std::vector<std::string> kModels = {"velocity_profiles", "mass_flux",  "granular_temperature",
+                                          "lacey_mixing",      "bed_height", "circulation_rate",
+                                          "collisions"};
 
 // A PNG: the signature, and more than a blank canvas's worth of bytes.
 void expect_png(const std::filesystem::path &p) {
@@ -39,11 +39,10 @@ TEST(AnalysisParticleDiagnosticsRun, FilesObservablesAndTimings) {
     EXPECT_TRUE(summary.at("stages").contains("analysis." + m));
     EXPECT_TRUE(summary.at("observables").contains(m));
   }
-  for (const char *f : {"velocity_profiles_profile.csv", "mass_flux_cells.csv",
-                        "mass_flux_profile.csv", "granular_temperature.csv",
-                        "granular_temperature_cells.csv", "granular_temperature_phi.csv",
-                        "granular_temperature.vtr", "lacey_mixing.csv", "bed_height.csv",
-                        "bed_height_profile.csv", "circulation_rate.csv", "collisions.csv"})
+  for (const char *f : {"velocity_profiles_profile.csv", "mass_flux_cells.csv", "mass_flux_profile.csv",
+                        "granular_temperature.csv", "granular_temperature_cells.csv",
+                        "granular_temperature_phi.csv", "granular_temperature.vtr", "lacey_mixing.csv",
+                        "bed_height.csv", "bed_height_profile.csv", "circulation_rate.csv", "collisions.csv"})
     EXPECT_TRUE(std::filesystem::exists(run.dir / f)) << f;
   // a settled bed of 400 spheres of 3 mm in 30 x 20 mm: about 400 * 1.41e-8 m^3 / (6e-4
   // m^2 * ~0.6) = 16 mm high; most particles touch others when it rests (t >= 0.2 s)
@@ -58,9 +57,9 @@ TEST(AnalysisParticleDiagnosticsRun, FilesObservablesAndTimings) {
   EXPECT_LT(m, 0.5);  // settling barely mixes the lower and upper halves
 
   // the same scene without them: no stage row, no file, no observable
-  const auto bare = wbtest::run_scene("configs/demo/diagnostics_bed.json", "diag_bare",
-                                      {"effects.analysis=[{\"model\":\"energy\",\"every\":0.01}]",
-                                       "time.end=0.01"});
+  const auto bare =
+      wbtest::run_scene("configs/demo/diagnostics_bed.json", "diag_bare",
+                        {"effects.analysis=[{\"model\":\"energy\",\"every\":0.01}]", "time.end=0.01"});
   ASSERT_EQ(bare.exit_code, 0) << bare.output;
   const auto s2 = wbtest::read_json(bare.dir / "summary.json");
   for (const auto &[name, row] : s2.at("stages").items())
@@ -95,9 +94,9 @@ TEST(AnalysisParticleDiagnosticsRun, FirstSampleSeesTheInitialContacts) {
 TEST(AnalysisParticleDiagnosticsRun, PlotRunAndCompareRuns) {
   const auto run = wbtest::run_scene("configs/demo/diagnostics_bed.json", "diag_plot", {});
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const auto bare = wbtest::run_scene("configs/demo/diagnostics_bed.json", "diag_plot_bare",
-                                      {"effects.analysis=[{\"model\":\"energy\",\"every\":0.01}]",
-                                       "time.end=0.01"});
+  const auto bare =
+      wbtest::run_scene("configs/demo/diagnostics_bed.json", "diag_plot_bare",
+                        {"effects.analysis=[{\"model\":\"energy\",\"every\":0.01}]", "time.end=0.01"});
   ASSERT_EQ(bare.exit_code, 0) << bare.output;
   if (!have_matplotlib())
     GTEST_SKIP() << "matplotlib is missing for " << diag_test::system_python()
@@ -114,8 +113,8 @@ TEST(AnalysisParticleDiagnosticsRun, PlotRunAndCompareRuns) {
     std::ofstream(run.dir / "force_ratio.csv") << "eps_s [1],ratio [1]\n0.1,0.2\n0.3,0.25\n0.5,0.4\n";
   }
   const std::string tools = std::string(WETBED_SOURCE_DIR) + "/tools/";
-  const auto [rc, text] = diag_test::run_command(
-      diag_test::system_python() + " " + tools + "plot_run.py " + run.dir.string());
+  const auto [rc, text] =
+      diag_test::run_command(diag_test::system_python() + " " + tools + "plot_run.py " + run.dir.string());
   ASSERT_EQ(rc, 0) << text;
   size_t csvs = 0;
   for (const auto &e : std::filesystem::directory_iterator(run.dir))
@@ -132,7 +131,7 @@ TEST(AnalysisParticleDiagnosticsRun, PlotRunAndCompareRuns) {
       diag_test::system_python() + " " + tools + "compare_runs.py " + run.dir.string() + " " +
       bare.dir.string() + " --label description --out " + cmp.string());
   ASSERT_EQ(rc2, 0) << text2;
-  expect_png(cmp / "energy.png");  // the one diagnostic both runs have
+  expect_png(cmp / "energy.png");                                 // the one diagnostic both runs have
   EXPECT_FALSE(std::filesystem::exists(cmp / "collisions.png"));  // only in one run
   const std::string table = wbtest::read_text(cmp / "observables.csv");
   EXPECT_NE(table.find("energy.final_total"), std::string::npos);

@@ -28,20 +28,24 @@ std::vector<cplx> direct_dft(const std::vector<cplx> &x) {
 TEST(AnalysisSpectrum, FftEqualsTheDirectSumForEveryLength) {
   for (size_t n : {1u, 2u, 3u, 5u, 7u, 8u, 12u, 31u, 64u, 100u, 127u, 800u, 1024u}) {
     std::vector<cplx> x(n);
-    for (size_t j = 0; j < n; ++j) x[j] = cplx(std::sin(0.37 * static_cast<double>(j * j)) + 0.1 * static_cast<double>(j % 5), std::cos(1.3 * static_cast<double>(j)));
+    for (size_t j = 0; j < n; ++j)
+      x[j] = cplx(std::sin(0.37 * static_cast<double>(j * j)) + 0.1 * static_cast<double>(j % 5),
+                  std::cos(1.3 * static_cast<double>(j)));
     const std::vector<cplx> want = direct_dft(x);
     std::vector<cplx> got = x;
     wb::analysis::dft(got);
     double scale = 0;
     for (const cplx &w : want) scale = std::max(scale, std::abs(w));
-    for (size_t k = 0; k < n; ++k) ASSERT_LT(std::abs(got[k] - want[k]), 1e-10 * std::max(scale, 1.0)) << "N = " << n << " k = " << k;
+    for (size_t k = 0; k < n; ++k)
+      ASSERT_LT(std::abs(got[k] - want[k]), 1e-10 * std::max(scale, 1.0)) << "N = " << n << " k = " << k;
   }
 }
 
 TEST(AnalysisSpectrum, PeriodogramSumsToTheVariance) {
   for (size_t n : {64u, 99u, 800u}) {
     std::vector<double> x(n);
-    for (size_t j = 0; j < n; ++j) x[j] = 3 + std::sin(0.9 * static_cast<double>(j)) + 0.5 * std::cos(0.05 * static_cast<double>(j * j));
+    for (size_t j = 0; j < n; ++j)
+      x[j] = 3 + std::sin(0.9 * static_cast<double>(j)) + 0.5 * std::cos(0.05 * static_cast<double>(j * j));
     double mean = 0, var = 0;
     for (double v : x) mean += v;
     mean /= static_cast<double>(n);

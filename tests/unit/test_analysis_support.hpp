@@ -102,9 +102,8 @@ struct State {
   // Removes particle k (as an outlet would), keeping the others' order.
   void remove(size_t k) {
     auto drop = [k](auto &vec) { vec.erase(vec.begin() + static_cast<std::ptrdiff_t>(k)); };
-    drop(id), drop(x), drop(y), drop(z), drop(vx), drop(vy), drop(vz), drop(wx), drop(wy),
-        drop(wz), drop(fx), drop(fy), drop(fz), drop(radius), drop(mass), drop(inertia),
-        drop(set);
+    drop(id), drop(x), drop(y), drop(z), drop(vx), drop(vy), drop(vz), drop(wx), drop(wy), drop(wz), drop(fx),
+        drop(fy), drop(fz), drop(radius), drop(mass), drop(inertia), drop(set);
     sync();
   }
 
@@ -149,15 +148,14 @@ class ModelRun {
   ModelRun(const std::string &model, nlohmann::json params = nlohmann::json::object(),
            const std::string &tag = "") {
     const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("wetbed_test_" + model + "_" +
-                                        std::to_string(::getpid()) + "_" + info->name() + tag);
+    dir_ = fs::temp_directory_path() /
+           ("wetbed_test_" + model + "_" + std::to_string(::getpid()) + "_" + info->name() + tag);
     fs::remove_all(dir_);
     out_ = std::make_unique<wetbed::OutputDir>(dir_.string(), false);
     const wetbed::LoadedModel *m = registry().find(model);
     if (!m) throw std::runtime_error("model '" + model + "' not found in the analysis plugin");
     if (m->desc->stage != WB_STAGE_ANALYSIS) throw std::runtime_error(model + " is not analysis");
-    inst_ = std::make_unique<wetbed::ModelInstance>(*m, with_defaults(*m->desc, params),
-                                                    out_->host());
+    inst_ = std::make_unique<wetbed::ModelInstance>(*m, with_defaults(*m->desc, params), out_->host());
   }
   ~ModelRun() {
     inst_.reset();

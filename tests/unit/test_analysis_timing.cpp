@@ -55,8 +55,7 @@ TEST(AnalysisTiming, TableRowsSharesAndRate) {
     EXPECT_DOUBLE_EQ(std::strtod(c[4].c_str(), nullptr), t.seconds / total);
     share_sum += std::strtod(c[4].c_str(), nullptr);
     if (t.items > 0)
-      EXPECT_DOUBLE_EQ(std::strtod(c[5].c_str(), nullptr),
-                       1e9 * t.seconds / static_cast<double>(t.items));
+      EXPECT_DOUBLE_EQ(std::strtod(c[5].c_str(), nullptr), 1e9 * t.seconds / static_cast<double>(t.items));
     else
       EXPECT_EQ(c[5], "") << "no items: no time per item";
   }
@@ -67,8 +66,8 @@ TEST(AnalysisTiming, TableRowsSharesAndRate) {
   size_t header = 0;
   while (header < ml.size() && ml[header].rfind("| stage", 0) != 0) ++header;
   ASSERT_LT(header + 6, ml.size()) << md;
-  EXPECT_EQ(md_cells(ml[header]), (std::vector<std::string>{"", "stage", "calls", "items",
-                                                            "seconds", "share", "ns_per_item", ""}));
+  EXPECT_EQ(md_cells(ml[header]),
+            (std::vector<std::string>{"", "stage", "calls", "items", "seconds", "share", "ns_per_item", ""}));
   const auto contact = md_cells(ml[header + 3]);
   EXPECT_EQ(contact[1], "contact.normal");
   EXPECT_EQ(contact[2], "40");
@@ -95,8 +94,7 @@ TEST(AnalysisTiming, WithoutIntegrateStageUsesParticlesTimesSteps) {
   EXPECT_DOUBLE_EQ(obs.at("particle_steps_per_second").get<double>(), 4.0 * 250 / 0.4);
   EXPECT_DOUBLE_EQ(obs.at("largest_share").get<double>(), 0.75);
   EXPECT_TRUE(fs::exists(run.dir() / "perf" / "stages.csv"));
-  EXPECT_NE(slurp(run.dir() / "perf" / "stages.md").find("2500 particle-steps/s"),
-            std::string::npos);
+  EXPECT_NE(slurp(run.dir() / "perf" / "stages.md").find("2500 particle-steps/s"), std::string::npos);
 }
 
 TEST(AnalysisTiming, NoStagesStillWritesAnEmptyTable) {

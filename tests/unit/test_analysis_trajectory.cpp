@@ -13,8 +13,8 @@ struct Expected {
   void add(const State &s, uint64_t want) {
     for (size_t k = 0; k < s.id.size(); ++k)
       if (s.id[k] == want) {
-        values.push_back({s.v.time, static_cast<double>(want), s.x[k], s.y[k], s.z[k], s.vx[k],
-                          s.vy[k], s.vz[k], s.wx[k], s.wy[k], s.wz[k]});
+        values.push_back({s.v.time, static_cast<double>(want), s.x[k], s.y[k], s.z[k], s.vx[k], s.vy[k],
+                          s.vz[k], s.wx[k], s.wy[k], s.wz[k]});
       }
   }
   std::vector<std::vector<double>> values;
@@ -23,9 +23,8 @@ struct Expected {
 // Reorders the particle columns (the kernel sorts particles by cell).
 void reverse_order(State &s) {
   auto rev = [](auto &vec) { std::reverse(vec.begin(), vec.end()); };
-  rev(s.id), rev(s.x), rev(s.y), rev(s.z), rev(s.vx), rev(s.vy), rev(s.vz), rev(s.wx),
-      rev(s.wy), rev(s.wz), rev(s.fx), rev(s.fy), rev(s.fz), rev(s.radius), rev(s.mass),
-      rev(s.inertia), rev(s.set);
+  rev(s.id), rev(s.x), rev(s.y), rev(s.z), rev(s.vx), rev(s.vy), rev(s.vz), rev(s.wx), rev(s.wy), rev(s.wz),
+      rev(s.fx), rev(s.fy), rev(s.fz), rev(s.radius), rev(s.mass), rev(s.inertia), rev(s.set);
   s.sync();
 }
 
@@ -80,8 +79,7 @@ TEST(AnalysisTrajectory, CustomFileInSubFolderIsPublishedAtFlush) {
 }
 
 TEST(AnalysisTrajectory, BadParametersFailAtCreate) {
-  EXPECT_NE(create_error("trajectory", {{"ids", {1, 2, 1}}}).find("listed twice"),
-            std::string::npos);
+  EXPECT_NE(create_error("trajectory", {{"ids", {1, 2, 1}}}).find("listed twice"), std::string::npos);
   EXPECT_NE(create_error("trajectory", {{"ids", nlohmann::json::array()}}).find("at least one"),
             std::string::npos);
   EXPECT_NE(create_error("trajectory", {{"ids", {1}}, {"file", "../t.csv"}}).find("relative"),

@@ -39,8 +39,7 @@ struct Vtp {
     // Everything but the binary block is well-formed XML.
     xml = parse_xml(file.substr(0, a) + "</VTKFile>\n");
     const std::string close = "\n  </AppendedData>\n</VTKFile>\n";
-    if (file.size() < close.size() ||
-        file.compare(file.size() - close.size(), close.size(), close) != 0)
+    if (file.size() < close.size() || file.compare(file.size() - close.size(), close.size(), close) != 0)
       throw std::runtime_error("file does not end with the closing tags");
     block = file.substr(us + 1, file.size() - close.size() - us - 1);
     tail = close;
@@ -51,8 +50,8 @@ struct Vtp {
   // Decodes array `name` below `section` ("PointData", "Points", "Verts", or the
   // PolyData "FieldData"), checking its byte count.
   template <class T>
-  std::vector<T> array(const pt::ptree &section, const std::string &name, const char *type,
-                       int components, size_t tuples) const {
+  std::vector<T> array(const pt::ptree &section, const std::string &name, const char *type, int components,
+                       size_t tuples) const {
     for (const auto &child : section) {
       const std::string &tag = child.first;
       const pt::ptree &node = child.second;
@@ -65,8 +64,7 @@ struct Vtp {
       if (off + sizeof bytes > block.size()) throw std::runtime_error(name + ": offset past end");
       std::memcpy(&bytes, block.data() + off, sizeof bytes);
       EXPECT_EQ(bytes, tuples * static_cast<size_t>(components) * sizeof(T)) << name;
-      if (off + sizeof bytes + bytes > block.size())
-        throw std::runtime_error(name + ": data past end");
+      if (off + sizeof bytes + bytes > block.size()) throw std::runtime_error(name + ": data past end");
       std::vector<T> out(bytes / sizeof(T));
       if (bytes) std::memcpy(out.data(), block.data() + off + sizeof bytes, bytes);
       return out;
@@ -105,8 +103,7 @@ void check_snapshot(const fs::path &file, const State &s) {
   EXPECT_EQ(vtp.array<double>(pd, "radius", "Float64", 1, n), s.radius);
   EXPECT_EQ(vtp.array<double>(pd, "mass", "Float64", 1, n), s.mass);
   EXPECT_EQ(vtp.array<double>(pd, "velocity", "Float64", 3, n), interleave(s.vx, s.vy, s.vz));
-  EXPECT_EQ(vtp.array<double>(pd, "angular_velocity", "Float64", 3, n),
-            interleave(s.wx, s.wy, s.wz));
+  EXPECT_EQ(vtp.array<double>(pd, "angular_velocity", "Float64", 3, n), interleave(s.wx, s.wy, s.wz));
   EXPECT_EQ(vtp.array<double>(pd, "force", "Float64", 3, n), interleave(s.fx, s.fy, s.fz));
   EXPECT_EQ(vtp.array<int32_t>(pd, "set", "Int32", 1, n), s.set);
   EXPECT_EQ(vtp.array<double>(piece.get_child("Points"), "Points", "Float64", 3, n),
@@ -233,10 +230,10 @@ TEST(AnalysisVtk, RealVtkReaderReadsTheSeries) {
   run.analyze(empty.sync());
 
   const std::string script = std::string(WETBED_SOURCE_DIR) + "/tools/read_vtk_check.py";
-  const auto [rc, text] = run_command(python() + " '" + script + "' '" +
-                                      (run.dir() / "vtk" / "particles.pvd").string() + "'");
-  ASSERT_EQ(rc, 0) << "read_vtk_check.py failed (exit 3 = python3-vtk9 missing for "
-                   << python() << "): " << text;
+  const auto [rc, text] =
+      run_command(python() + " '" + script + "' '" + (run.dir() / "vtk" / "particles.pvd").string() + "'");
+  ASSERT_EQ(rc, 0) << "read_vtk_check.py failed (exit 3 = python3-vtk9 missing for " << python()
+                   << "): " << text;
   const auto j = nlohmann::json::parse(text);
   const auto &sets = j.at("datasets");
   ASSERT_EQ(sets.size(), 3u) << text;

@@ -29,9 +29,9 @@ double willett(double R, double S, double V, double gamma, double theta) {
 
 TEST(EvalCohesion, OnePointPrintsCapillaryViscousAndRupture) {
   const double R = 1.5e-3, S = 4e-5, V = 3e-12, gamma = 0.072, mu = 0.2, th = 20 * kPi / 180;
-  const auto j = eval_json({"willett", "--set", "radius=1.5e-3", "gap=4e-5", "volume=3e-12",
-                            "surface_tension=0.072", "contact_angle_deg=20", "viscosity=0.2",
-                            "v_n=0.1", "v_t=0.05"});
+  const auto j =
+      eval_json({"willett", "--set", "radius=1.5e-3", "gap=4e-5", "volume=3e-12", "surface_tension=0.072",
+                 "contact_angle_deg=20", "viscosity=0.2", "v_n=0.1", "v_t=0.05"});
   for (const char *key : {"capillary", "viscous_normal", "viscous_tangential", "rupture_distance"})
     ASSERT_TRUE(j.contains(key)) << key << " in " << j.dump();
   EXPECT_NEAR(j["capillary"].get<double>(), willett(R, S, V, gamma, th), 1e-12 * gamma * R);
@@ -45,10 +45,10 @@ TEST(EvalCohesion, OnePointPrintsCapillaryViscousAndRupture) {
 
 TEST(EvalCohesion, UnequalRadiiAndWall) {
   const double gamma = 0.05, V = 1e-12, S = 2e-5;
-  const auto pp = eval_json({"lambert", "--set", "radius=1e-3", "radius_j=3e-3", "gap=2e-5",
-                             "volume=1e-12", "surface_tension=0.05"});
-  const auto w = eval_json({"lambert", "--set", "radius=1e-3", "wall=true", "gap=2e-5",
-                            "volume=1e-12", "surface_tension=0.05"});
+  const auto pp = eval_json({"lambert", "--set", "radius=1e-3", "radius_j=3e-3", "gap=2e-5", "volume=1e-12",
+                             "surface_tension=0.05"});
+  const auto w = eval_json(
+      {"lambert", "--set", "radius=1e-3", "wall=true", "gap=2e-5", "volume=1e-12", "surface_tension=0.05"});
   auto lambert = [&](double R) {
     const double d = 0.5 * S * (-1 + std::sqrt(1 + 2 * V / (kPi * R * S * S)));
     return 2 * kPi * R * gamma / (1 + S / (2 * d));
@@ -92,11 +92,10 @@ TEST(EvalCohesion, Errors) {
   };
   expect_error({"eval", "cohesion", "willett", "--set", "gap=1e-5", "surface_tension=0.07"},
                "missing input 'volume'");
-  expect_error({"eval", "cohesion", "willett", "--set", "gap=1e-5", "volume=1e-12",
-                "surface_tension=0.07", "wall=true", "radius_j=1e-3"},
+  expect_error({"eval", "cohesion", "willett", "--set", "gap=1e-5", "volume=1e-12", "surface_tension=0.07",
+                "wall=true", "radius_j=1e-3"},
                "radius_j");
-  expect_error({"eval", "cohesion", "willett", "--set", "gap=1e-5", "volume=1e-12"},
-               "surface_tension");
+  expect_error({"eval", "cohesion", "willett", "--set", "gap=1e-5", "volume=1e-12"}, "surface_tension");
   expect_error({"eval", "cohesion", "willet", "--set", "gap=1e-5", "volume=1e-12"}, "willett");
 }
 

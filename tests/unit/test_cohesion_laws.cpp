@@ -25,9 +25,9 @@ using cohesion::BridgeBatch;
 using contact::Pair;
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kGamma = 0.072;        // water
-constexpr double kRp = 1.5e-3;          // Tang et al.: 3 mm glass beads
-constexpr double kMinGap = 1e-5;        // the default clamp
+constexpr double kGamma = 0.072;  // water
+constexpr double kRp = 1.5e-3;    // Tang et al.: 3 mm glass beads
+constexpr double kMinGap = 1e-5;  // the default clamp
 const double kMass = contact::sphere_mass(kRp, 2505.0);
 
 double rad(double deg) { return deg * kPi / 180.0; }
@@ -71,18 +71,15 @@ double willett_ref(double R, double S, double V, double th) {
 // Willett 2000 regression (appendix coefficients, theta in radians).
 double willett_regression_ref(double R, double S, double V, double t) {
   const double L = std::log(V / (R * R * R)), t2 = t * t;
-  const double f1 = (-0.44507 + 0.050832 * t - 1.1466 * t2) +
-                    (-0.1119 - 0.000411 * t - 0.1490 * t2) * L +
+  const double f1 = (-0.44507 + 0.050832 * t - 1.1466 * t2) + (-0.1119 - 0.000411 * t - 0.1490 * t2) * L +
                     (-0.012101 - 0.0036456 * t - 0.01255 * t2) * L * L +
                     (-0.0005 - 0.0003505 * t - 0.00029076 * t2) * L * L * L;
-  const double f2 = (1.9222 - 0.57473 * t - 1.2918 * t2) +
-                    (-0.0668 - 0.1201 * t - 0.22574 * t2) * L +
+  const double f2 = (1.9222 - 0.57473 * t - 1.2918 * t2) + (-0.0668 - 0.1201 * t - 0.22574 * t2) * L +
                     (-0.0013375 - 0.0068988 * t - 0.01137 * t2) * L * L;
   const double f3 = (1.268 - 0.01396 * t - 0.23566 * t2) + (0.198 + 0.092 * t - 0.06418 * t2) * L +
                     (0.02232 + 0.02238 * t - 0.009853 * t2) * L * L +
                     (0.0008585 + 0.001318 * t - 0.00053 * t2) * L * L * L;
-  const double f4 = (-0.010703 + 0.073776 * t - 0.34742 * t2) +
-                    (0.03345 + 0.04543 * t - 0.09056 * t2) * L +
+  const double f4 = (-0.010703 + 0.073776 * t - 0.34742 * t2) + (0.03345 + 0.04543 * t - 0.09056 * t2) * L +
                     (0.0018574 + 0.004456 * t - 0.006257 * t2) * L * L;
   const double ls = std::log(0.5 * S * std::sqrt(R / V));
   return 2.0 * kPi * R * kGamma * std::exp(f1 - f2 * std::exp(f3 * ls + f4 * ls * ls));
@@ -99,9 +96,9 @@ double weigert_ref(double R, double S, double V, double th) {
   const double beta = std::asin(std::pow(V / (0.12 * Ca * Ct * std::pow(2.0 * R, 3)), 0.25));
   const double r1 = (2.0 * R * (1.0 - std::cos(beta)) + S) / (2.0 * std::cos(beta + th));
   const double r2 = R * std::sin(beta) + r1 * (std::sin(beta + th) - 1.0);
-  const double F = kPi / 4.0 * std::pow(2.0 * R, 2) * std::pow(std::sin(beta), 2) * kGamma *
-                       (1.0 / r1 - 1.0 / r2) +
-                   kGamma * kPi * 2.0 * R * std::sin(beta) * std::sin(beta + th);
+  const double F =
+      kPi / 4.0 * std::pow(2.0 * R, 2) * std::pow(std::sin(beta), 2) * kGamma * (1.0 / r1 - 1.0 / r2) +
+      kGamma * kPi * 2.0 * R * std::sin(beta) * std::sin(beta + th);
   return std::max(F, 0.0);
 }
 double lian(double V, double th) { return (1.0 + 0.5 * th) * std::cbrt(V); }
@@ -226,9 +223,10 @@ struct Geometry {
   const char *name;
   double r1, r2;
 };
-const Geometry kGeometries[] = {
-    {"equal", kRp, kRp}, {"unequal", kRp, 2.5 * kRp}, {"unequal_swapped", 2.5 * kRp, kRp},
-    {"wall", kRp, 0.0}};
+const Geometry kGeometries[] = {{"equal", kRp, kRp},
+                                {"unequal", kRp, 2.5 * kRp},
+                                {"unequal_swapped", 2.5 * kRp, kRp},
+                                {"wall", kRp, 0.0}};
 const double kVolumeStars[] = {1e-3, 1e-2, 0.05};  // V / R_p^3
 
 class EveryLaw : public ::testing::TestWithParam<std::string> {};
@@ -285,8 +283,7 @@ TEST_P(EveryLaw, SZeroIsTheLimitFromAbove) {
       EXPECT_DOUBLE_EQ(deep, at0);
       EXPECT_NEAR(near, at0, 2e-3 * at0) << law << " " << g.name << " V* " << vs;
       if (fix->closed_form_at_contact) {  // fits: no closed S = 0 value
-        EXPECT_NEAR(at0, reference(law, g.r1, g.r2, 0.0, V, rad(15.0)), 1e-10 * at0)
-            << law << " " << g.name;
+        EXPECT_NEAR(at0, reference(law, g.r1, g.r2, 0.0, V, rad(15.0)), 1e-10 * at0) << law << " " << g.name;
       }
     }
 }
@@ -390,8 +387,8 @@ TEST_P(EveryLaw, SymmetricAndNewtonsThirdLaw) {
   const double V = 5e-3 * kRp * kRp * kRp;
   BridgeBatch b(2, false, 2e-5);
   Pair a = pair_of(kRp, 2.0 * kRp, 3e-5);
-  const contact::Vec3 n0 = contact::scaled(contact::Vec3{0.3, -0.4, 0.866},
-                                           1.0 / contact::norm({0.3, -0.4, 0.866}));
+  const contact::Vec3 n0 =
+      contact::scaled(contact::Vec3{0.3, -0.4, 0.866}, 1.0 / contact::norm({0.3, -0.4, 0.866}));
   a.n = n0;
   a.vn = 0.07;
   a.vt = contact::scaled(contact::cross(n0, {1.0, 0.0, 0.0}), 0.2);  // in the tangent plane
@@ -464,8 +461,8 @@ TEST_P(EveryLaw, ChunksWhereEveryPairActsAgreeBitwiseWithCompactedOnes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cohesion, EveryLaw,
-                         ::testing::ValuesIn(wbtest::stage_models_or_empty([] { return &cohesion::registry(); },
-                                                                            {WB_STAGE_COHESION})),
+                         ::testing::ValuesIn(wbtest::stage_models_or_empty(
+                             [] { return &cohesion::registry(); }, {WB_STAGE_COHESION})),
                          wbtest::model_param_name);
 
 TEST(Cohesion, EveryRegisteredLawHasAFixture) {
@@ -477,7 +474,8 @@ TEST(Cohesion, EveryRegisteredLawHasAFixture) {
     ADD_FAILURE() << wbtest::no_fixture_message("cohesion", m, "libwetbed_cohesion.so", kFixtureWhere,
                                                 kFixtureWhat);
   for (const auto &m : wbtest::stale_fixtures(laws, kFixtures))
-    ADD_FAILURE() << "kFixtures names '" << m << "', which libwetbed_cohesion.so does not list (renamed or removed?)";
+    ADD_FAILURE() << "kFixtures names '" << m
+                  << "', which libwetbed_cohesion.so does not list (renamed or removed?)";
 }
 
 TEST(Cohesion, ALawWithoutFixtureIsReportedByName) {

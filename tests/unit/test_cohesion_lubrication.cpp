@@ -30,9 +30,7 @@ const double kV = 1e-3 * kRp * kRp * kRp;
 
 nlohmann::json pdms(nlohmann::json extra = nlohmann::json::object()) {
   // a negligible surface tension isolates the viscous force where a test integrates it
-  nlohmann::json p = {{"surface_tension", 1e-12},
-                      {"viscosity", kMu},
-                      {"lubrication_min_gap", kSmin}};
+  nlohmann::json p = {{"surface_tension", 1e-12}, {"viscosity", kMu}, {"lubrication_min_gap", kSmin}};
   for (auto it = extra.begin(); it != extra.end(); ++it) p[it.key()] = it.value();
   return p;
 }
@@ -45,8 +43,8 @@ Pair pair_at(double gap, double vn, Vec3 vt, bool wall = false, double r_j = kRp
   q.rad_i = kRp;
   q.rad_j = wall ? 0.0 : r_j;
   q.r_eff = wall ? kRp : kRp * r_j / (kRp + r_j);
-  q.m_eff = wall ? kMass : kMass * contact::sphere_mass(r_j, kRho) /
-                               (kMass + contact::sphere_mass(r_j, kRho));
+  q.m_eff =
+      wall ? kMass : kMass * contact::sphere_mass(r_j, kRho) / (kMass + contact::sphere_mass(r_j, kRho));
   q.j = wall ? 0 : 1;
   return q;
 }
@@ -70,15 +68,14 @@ Viscous viscous(const wetbed::ModelInstance &m, const Pair &q, bool wall, double
   return {b.fn[0] - fn0, b.ft(0)};
 }
 
-double bracket(double R, double S) {
-  return std::max(8.0 / 15.0 * std::log(R / S) + 0.9588, 0.0);
-}
+double bracket(double R, double S) { return std::max(8.0 / 15.0 * std::log(R / S) + 0.9588, 0.0); }
 
 TEST(Lubrication, ClosedFormsAtDtZero) {
   for (const char *conv : {"reduced", "particle"}) {
-    auto m = cohesion::make("rabinovich",
-                            {{"surface_tension", 0.072}, {"viscosity", 0.05},
-                             {"lubrication_min_gap", 1e-6}, {"lubrication_radius", conv}});
+    auto m = cohesion::make("rabinovich", {{"surface_tension", 0.072},
+                                           {"viscosity", 0.05},
+                                           {"lubrication_min_gap", 1e-6},
+                                           {"lubrication_radius", conv}});
     const bool particle = std::string(conv) == "particle";
     for (bool wall : {false, true})
       for (double r_j : {kRp, 2.0 * kRp})
@@ -107,8 +104,7 @@ TEST(Lubrication, TangentialBracketClippedAtZero) {
   b.run(*m);
   EXPECT_EQ(b.ftx[0], 0.0);
   EXPECT_LT(b.ftx[1], 0.0);
-  EXPECT_NEAR(b.ftx[1], -6.0 * kPi * 0.1 * 0.5 * kRp * 0.1 * bracket(0.5 * kRp, 5.8 * 0.5 * kRp),
-              1e-15);
+  EXPECT_NEAR(b.ftx[1], -6.0 * kPi * 0.1 * 0.5 * kRp * 0.1 * bracket(0.5 * kRp, 5.8 * 0.5 * kRp), 1e-15);
 }
 
 TEST(Lubrication, PdmsPairDecaysAsTheExactExponential) {
@@ -137,8 +133,7 @@ TEST(Lubrication, PdmsPairDecaysAsTheExactExponential) {
   const double cw = 1e-3 * c, x = cw * kDt / kMeff;
   const Viscous fw = viscous(*water, pair_at(2e-5, 0.2, {0, 0, 0}), false, kDt);
   const double cw20 = cw * kSmin / 2e-5;
-  EXPECT_NEAR(fw.fn, cw20 * 0.2 * -std::expm1(-cw20 * kDt / kMeff) / (cw20 * kDt / kMeff),
-              1e-12 * fw.fn);
+  EXPECT_NEAR(fw.fn, cw20 * 0.2 * -std::expm1(-cw20 * kDt / kMeff) / (cw20 * kDt / kMeff), 1e-12 * fw.fn);
   EXPECT_LT(x, 1.0);
 }
 

@@ -14,8 +14,8 @@
 namespace {
 
 using wb::cohesion::cbrt_positive;
-using wb::cohesion::log_positive;
 using wb::cohesion::kExpm1SeriesRange;
+using wb::cohesion::log_positive;
 using wb::cohesion::one_minus_exp_neg;
 using wb::cohesion::one_minus_exp_neg_small;
 
@@ -24,8 +24,8 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // |a - b| <= ulps * eps * |b|
 ::testing::AssertionResult within_ulps(double a, double b, double ulps) {
   if (std::fabs(a - b) <= ulps * kEps * std::fabs(b)) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << a << " vs " << b << ": " << std::fabs(a - b) / (kEps * std::fabs(b))
-                                       << " ulp";
+  return ::testing::AssertionFailure()
+         << a << " vs " << b << ": " << std::fabs(a - b) / (kEps * std::fabs(b)) << " ulp";
 }
 
 // log-uniform samples in [10^lo, 10^hi]
@@ -38,7 +38,8 @@ std::vector<double> samples(double lo, double hi, int n, unsigned seed) {
 }
 
 TEST(CohesionMath, OneMinusExpNegAgainstExpm1) {
-  for (double x : samples(-15, std::log10(40.0), 200000, 1)) ASSERT_TRUE(within_ulps(one_minus_exp_neg(x), -std::expm1(-x), 8)) << x;
+  for (double x : samples(-15, std::log10(40.0), 200000, 1))
+    ASSERT_TRUE(within_ulps(one_minus_exp_neg(x), -std::expm1(-x), 8)) << x;
   // the seam of the Taylor part (x / 256 at its bound 40 / 256) and plain values
   for (double x : {1e-300, 1e-20, 1e-8, 0.1, 0.15625, 1.0, 2.0, 39.999, 40.0})
     EXPECT_TRUE(within_ulps(one_minus_exp_neg(x), -std::expm1(-x), 8)) << x;
@@ -88,7 +89,8 @@ TEST(CohesionMath, LogPositiveAgainstLibm) {
     else
       ASSERT_TRUE(within_ulps(log_positive(y), ref, 4)) << y;
   }
-  for (int e = -1000; e <= 1000; e += 7) EXPECT_TRUE(within_ulps(log_positive(std::ldexp(1.0, e)), e * std::log(2.0), 4)) << e;
+  for (int e = -1000; e <= 1000; e += 7)
+    EXPECT_TRUE(within_ulps(log_positive(std::ldexp(1.0, e)), e * std::log(2.0), 4)) << e;
   const double s2 = std::sqrt(2.0);
   for (double y : {std::nextafter(s2, 0.0), s2, std::nextafter(s2, 2.0), 2 * s2, 1e-5 * s2})
     EXPECT_TRUE(within_ulps(log_positive(y), std::log(y), 4)) << y;
@@ -99,10 +101,13 @@ TEST(CohesionMath, LogPositiveAgainstLibm) {
 }
 
 TEST(CohesionMath, CubeRootAgainstCbrt) {
-  for (double V : samples(-37, 37, 200000, 3)) ASSERT_TRUE(within_ulps(cbrt_positive(V), std::cbrt(V), 4)) << V;
+  for (double V : samples(-37, 37, 200000, 3))
+    ASSERT_TRUE(within_ulps(cbrt_positive(V), std::cbrt(V), 4)) << V;
   // bridge volumes of the source study's 3 mm beads (1e-17 ... 1e-9 m^3)
-  for (double V : samples(-17, -9, 20000, 4)) ASSERT_TRUE(within_ulps(cbrt_positive(V), std::cbrt(V), 4)) << V;
-  for (int e = -36; e <= 36; e += 3) EXPECT_TRUE(within_ulps(cbrt_positive(std::pow(10.0, e)), std::pow(10.0, e / 3), 4)) << e;
+  for (double V : samples(-17, -9, 20000, 4))
+    ASSERT_TRUE(within_ulps(cbrt_positive(V), std::cbrt(V), 4)) << V;
+  for (int e = -36; e <= 36; e += 3)
+    EXPECT_TRUE(within_ulps(cbrt_positive(std::pow(10.0, e)), std::pow(10.0, e / 3), 4)) << e;
   EXPECT_TRUE(within_ulps(cbrt_positive(8.0), 2.0, 2));
   EXPECT_TRUE(within_ulps(cbrt_positive(0.125), 0.5, 2));
 }

@@ -30,8 +30,7 @@ inline std::vector<std::string> laws() {
   return names;
 }
 
-inline std::unique_ptr<wetbed::ModelInstance> make(const std::string &name,
-                                                   const nlohmann::json &params) {
+inline std::unique_ptr<wetbed::ModelInstance> make(const std::string &name, const nlohmann::json &params) {
   const wetbed::LoadedModel *m = registry().find(name);
   if (!m) throw std::runtime_error("model '" + name + "' not in libwetbed_cohesion.so");
   return std::make_unique<wetbed::ModelInstance>(*m, contact::with_defaults(*m->desc, params),

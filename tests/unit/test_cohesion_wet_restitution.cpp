@@ -31,8 +31,8 @@ std::unique_ptr<wetbed::ModelInstance> wet(bool clip = false) {
 TEST(WetRestitution, DryPairsAreExactlyTheDryLaw) {
   for (bool clip : {true, false}) {
     auto w = wet(clip);
-    auto dry = contact::make("linear_spring_dashpot",
-                             {{"k", kK}, {"restitution", kEdry}, {"tensile_clip", clip}});
+    auto dry =
+        contact::make("linear_spring_dashpot", {{"k", kK}, {"restitution", kEdry}, {"tensile_clip", clip}});
     BridgeBatch b(1);
     contact::Batch d(1);
     for (double gap : {-2e-4, -1e-6, 0.0, 1e-5})

@@ -48,13 +48,16 @@ std::map<std::string, ContactFixture> make_fixtures() {
     for (bool clip : {true, false}) {
       f["linear_spring_dashpot"].corners.push_back({{"k", 1e4}, {"restitution", e}, {"tensile_clip", clip}});
       // a stiff liquid (St_c = 10 at mu = 0.05 Pa s): bridged pairs end near critical damping
-      f["linear_spring_dashpot_wet"].corners.push_back({{"k", 1e4}, {"restitution", e}, {"tensile_clip", clip},
-                                                        {"viscosity", 0.05}, {"critical_stokes", 10.0}});
-      f["hertz"].corners.push_back({{"youngs_modulus", 7e10}, {"poisson_ratio", 0.25},
-                                    {"restitution", e}, {"tensile_clip", clip}});
+      f["linear_spring_dashpot_wet"].corners.push_back({{"k", 1e4},
+                                                        {"restitution", e},
+                                                        {"tensile_clip", clip},
+                                                        {"viscosity", 0.05},
+                                                        {"critical_stokes", 10.0}});
+      f["hertz"].corners.push_back(
+          {{"youngs_modulus", 7e10}, {"poisson_ratio", 0.25}, {"restitution", e}, {"tensile_clip", clip}});
     }
-    f["mindlin"].corners.push_back({{"youngs_modulus", 7e10}, {"poisson_ratio", 0.25},
-                                    {"restitution", e}, {"friction", 0.3}});
+    f["mindlin"].corners.push_back(
+        {{"youngs_modulus", 7e10}, {"poisson_ratio", 0.25}, {"restitution", e}, {"friction", 0.3}});
   }
   f["coulomb_history"].corners.push_back({{"k", 2860.0}, {"friction", 0.3}});
   f["coulomb_history"].corners.push_back({{"k", 2860.0}, {"friction", 0.3}, {"damping_ratio", 0.5}});
@@ -74,8 +77,8 @@ class EveryContactLaw : public ::testing::TestWithParam<std::string> {
   const ContactFixture *fixture() const {
     const ContactFixture *f = wbtest::fixture_for(kFixtures, GetParam());
     if (!f)
-      ADD_FAILURE() << wbtest::no_fixture_message("contact", GetParam(), "libwetbed_contact.so", kFixtureWhere,
-                                                  kFixtureWhat);
+      ADD_FAILURE() << wbtest::no_fixture_message("contact", GetParam(), "libwetbed_contact.so",
+                                                  kFixtureWhere, kFixtureWhat);
     return f;
   }
 };
@@ -159,9 +162,16 @@ TEST_P(EveryContactLaw, FiniteAtExtremeInputs) {
           for (bool wall : {false, true}) {
             Batch b(1, 3, wall);
             const double mass = contact::sphere_mass(r, kRho);
-            Pair q{.gap = -frac * 2 * r, .n = {0.6, 0, 0.8}, .vn = v, .vt = {0, v, 0},
-                   .wr = {v / r, 0, -v / r}, .rad_i = r, .rad_j = wall ? 0 : r,
-                   .r_eff = wall ? r : r / 2, .m_eff = wall ? mass : mass / 2, .j = 0};
+            Pair q{.gap = -frac * 2 * r,
+                   .n = {0.6, 0, 0.8},
+                   .vn = v,
+                   .vt = {0, v, 0},
+                   .wr = {v / r, 0, -v / r},
+                   .rad_i = r,
+                   .rad_j = wall ? 0 : r,
+                   .r_eff = wall ? r : r / 2,
+                   .m_eff = wall ? mass : mass / 2,
+                   .j = 0};
             b.set_pair(0, q);
             give_bridges(b, *m, false);
             if (wall) b.wall_friction = {contact::kNaN};
@@ -169,8 +179,8 @@ TEST_P(EveryContactLaw, FiniteAtExtremeInputs) {
               b.clear_outputs();
               b.fn[0] = 1e3 * r;  // a large compressive normal force
               b.add(*m);
-              for (double x : {b.fn[0], b.ftx[0], b.fty[0], b.ftz[0], b.tqx[0], b.tqy[0],
-                               b.tqz[0], b.e_elastic[0], b.hist[0], b.hist[1], b.hist[2]})
+              for (double x : {b.fn[0], b.ftx[0], b.fty[0], b.ftz[0], b.tqx[0], b.tqy[0], b.tqz[0],
+                               b.e_elastic[0], b.hist[0], b.hist[1], b.hist[2]})
                 EXPECT_TRUE(std::isfinite(x))
                     << name << " r " << r << " overlap " << frac << " v " << v << " wall " << wall;
             }
@@ -302,9 +312,11 @@ TEST(ContactInvariants, EveryRegisteredLawHasAFixture) {
   const std::vector<std::string> laws = contact::pair_models();
   ASSERT_FALSE(laws.empty()) << "libwetbed_contact.so lists no contact law";
   for (const auto &m : wbtest::missing_fixtures(laws, kFixtures))
-    ADD_FAILURE() << wbtest::no_fixture_message("contact", m, "libwetbed_contact.so", kFixtureWhere, kFixtureWhat);
+    ADD_FAILURE() << wbtest::no_fixture_message("contact", m, "libwetbed_contact.so", kFixtureWhere,
+                                                kFixtureWhat);
   for (const auto &m : wbtest::stale_fixtures(laws, kFixtures))
-    ADD_FAILURE() << "kFixtures names '" << m << "', which libwetbed_contact.so does not list (renamed or removed?)";
+    ADD_FAILURE() << "kFixtures names '" << m
+                  << "', which libwetbed_contact.so does not list (renamed or removed?)";
   for (const auto &[name, f] : kFixtures) EXPECT_FALSE(f.corners.empty()) << name << ": no parameter corner";
 }
 
@@ -315,8 +327,8 @@ TEST(ContactInvariants, ALawWithoutFixtureIsReportedByName) {
   EXPECT_EQ(wbtest::fixture_for(kFixtures, "made_up_law"), nullptr);
   EXPECT_NE(wbtest::fixture_for(kFixtures, "hertz"), nullptr);
   EXPECT_EQ(wbtest::missing_fixtures(laws, kFixtures), std::vector<std::string>{"made_up_law"});
-  const std::string msg =
-      wbtest::no_fixture_message("contact", "made_up_law", "libwetbed_contact.so", kFixtureWhere, kFixtureWhat);
+  const std::string msg = wbtest::no_fixture_message("contact", "made_up_law", "libwetbed_contact.so",
+                                                     kFixtureWhere, kFixtureWhat);
   EXPECT_NE(msg.find("'made_up_law'"), std::string::npos) << msg;
 }
 

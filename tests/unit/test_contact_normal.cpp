@@ -25,8 +25,7 @@ double zeta_of(double e) {
   return -l / std::sqrt(kPi * kPi + l * l);
 }
 
-double fn_one(const wetbed::ModelInstance &m, const Pair &q, bool wall = false,
-              double *energy = nullptr) {
+double fn_one(const wetbed::ModelInstance &m, const Pair &q, bool wall = false, double *energy = nullptr) {
   Batch b(1, 3, wall);
   b.set_pair(0, q);
   b.run(m);
@@ -39,8 +38,8 @@ double fn_one(const wetbed::ModelInstance &m, const Pair &q, bool wall = false,
 TEST(LinearSpringDashpot, ForceEnergyAndClip) {
   const double k = 1000.0, e = 0.7;
   auto clip = contact::make("linear_spring_dashpot", {{"k", k}, {"restitution", e}});
-  auto noclip = contact::make("linear_spring_dashpot",
-                              {{"k", k}, {"restitution", e}, {"tensile_clip", false}});
+  auto noclip =
+      contact::make("linear_spring_dashpot", {{"k", k}, {"restitution", e}, {"tensile_clip", false}});
   const double eta = 2.0 * zeta_of(e) * std::sqrt(k * kMeff);
   const double delta = 1e-4;
   for (double vn : {0.3, 0.0, -0.05, -2.0}) {
@@ -58,11 +57,9 @@ TEST(LinearSpringDashpot, ForceEnergyAndClip) {
 
 TEST(LinearSpringDashpot, WallBatchUsesParticleMass) {
   const double k = 1000.0, e = 0.5, delta = 2e-5, vn = 0.4;
-  auto m = contact::make("linear_spring_dashpot",
-                         {{"k", k}, {"restitution", e}, {"tensile_clip", false}});
+  auto m = contact::make("linear_spring_dashpot", {{"k", k}, {"restitution", e}, {"tensile_clip", false}});
   Pair q{.gap = -delta, .vn = vn, .rad_j = 0.0, .r_eff = kR, .m_eff = kMass, .j = 4};
-  EXPECT_NEAR(fn_one(*m, q, true), k * delta + 2 * zeta_of(e) * std::sqrt(k * kMass) * vn,
-              1e-12);
+  EXPECT_NEAR(fn_one(*m, q, true), k * delta + 2 * zeta_of(e) * std::sqrt(k * kMass) * vn, 1e-12);
 }
 
 TEST(LinearSpringDashpot, TimeScaleIsCollisionTime) {
@@ -84,8 +81,8 @@ const double kEstar = kE / (2.0 * (1.0 - kNu * kNu));
 
 TEST(Hertz, ForceEnergyDampingAndWall) {
   const double e = 0.6, delta = 3e-5;
-  auto m = contact::make("hertz", {{"youngs_modulus", kE}, {"poisson_ratio", kNu},
-                                   {"restitution", e}, {"tensile_clip", false}});
+  auto m = contact::make(
+      "hertz", {{"youngs_modulus", kE}, {"poisson_ratio", kNu}, {"restitution", e}, {"tensile_clip", false}});
   const double beta = std::log(e) / std::sqrt(std::log(e) * std::log(e) + kPi * kPi);
   for (bool wall : {false, true}) {
     const double es = wall ? kE / (1 - kNu * kNu) : kEstar;
@@ -95,9 +92,8 @@ TEST(Hertz, ForceEnergyDampingAndWall) {
       const double sn = 2.0 * es * std::sqrt(r * delta);
       const double expect = 4.0 / 3.0 * es * std::sqrt(r) * std::pow(delta, 1.5) -
                             2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(sn * meff) * vn;
-      const double f =
-          fn_one(*m, {.gap = -delta, .vn = vn, .rad_j = wall ? 0.0 : kR, .r_eff = r, .m_eff = meff},
-                 wall, &en);
+      const double f = fn_one(
+          *m, {.gap = -delta, .vn = vn, .rad_j = wall ? 0.0 : kR, .r_eff = r, .m_eff = meff}, wall, &en);
       EXPECT_NEAR(f, expect, 1e-12 * std::abs(expect)) << wall << " " << vn;
       EXPECT_NEAR(en, 8.0 / 15.0 * es * std::sqrt(r) * std::pow(delta, 2.5),
                   1e-12 * es * std::sqrt(r) * std::pow(delta, 2.5));
@@ -106,21 +102,18 @@ TEST(Hertz, ForceEnergyDampingAndWall) {
 }
 
 TEST(Hertz, TensileClip) {
-  auto m = contact::make("hertz", {{"youngs_modulus", kE}, {"poisson_ratio", kNu},
-                                   {"restitution", 0.1}});
+  auto m = contact::make("hertz", {{"youngs_modulus", kE}, {"poisson_ratio", kNu}, {"restitution", 0.1}});
   // strongly separating at small overlap: the dashpot would pull
   EXPECT_EQ(fn_one(*m, {.gap = -1e-7, .vn = -5.0, .r_eff = kReff, .m_eff = kMeff}), 0.0);
   EXPECT_GT(fn_one(*m, {.gap = -1e-5, .vn = 0.0, .r_eff = kReff, .m_eff = kMeff}), 0.0);
 }
 
 TEST(Hertz, TimeScaleIsContactTimeAtOneMetrePerSecond) {
-  auto m = contact::make("hertz", {{"youngs_modulus", kE}, {"poisson_ratio", kNu},
-                                   {"restitution", 0.9}});
+  auto m = contact::make("hertz", {{"youngs_modulus", kE}, {"poisson_ratio", kNu}, {"restitution", 0.9}});
   ASSERT_NE(m->desc().time_scale, nullptr);
   double steps = 0.0;
   const double t = m->desc().time_scale(m->self(), kMass, kR, &steps);
-  EXPECT_NEAR(t, 2.868 * std::pow(kMeff * kMeff / (kReff * kEstar * kEstar * 1.0), 0.2),
-              1e-15);
+  EXPECT_NEAR(t, 2.868 * std::pow(kMeff * kMeff / (kReff * kEstar * kEstar * 1.0), 0.2), 1e-15);
   EXPECT_EQ(steps, 20.0);
 }
 
@@ -130,11 +123,10 @@ std::vector<std::pair<std::string, nlohmann::json>> normal_laws() {
   std::vector<std::pair<std::string, nlohmann::json>> v;
   for (double e : {1.0, 0.01})
     for (bool clip : {true, false}) {
-      v.push_back({"linear_spring_dashpot",
-                   {{"k", 1e5}, {"restitution", e}, {"tensile_clip", clip}}});
-      v.push_back({"hertz",
-                   {{"youngs_modulus", 7e10}, {"poisson_ratio", 0.25}, {"restitution", e},
-                    {"tensile_clip", clip}}});
+      v.push_back({"linear_spring_dashpot", {{"k", 1e5}, {"restitution", e}, {"tensile_clip", clip}}});
+      v.push_back(
+          {"hertz",
+           {{"youngs_modulus", 7e10}, {"poisson_ratio", 0.25}, {"restitution", e}, {"tensile_clip", clip}}});
     }
   return v;
 }
@@ -146,8 +138,7 @@ TEST(NormalLaws, NoForceOutsideContact) {
       for (double vn : {-3.0, 0.0, 3.0}) {
         double en = 1.0;
         for (bool wall : {false, true}) {
-          EXPECT_EQ(fn_one(*m, {.gap = gap, .vn = vn, .r_eff = kReff, .m_eff = kMeff}, wall, &en),
-                    0.0)
+          EXPECT_EQ(fn_one(*m, {.gap = gap, .vn = vn, .r_eff = kReff, .m_eff = kMeff}, wall, &en), 0.0)
               << name << " gap " << gap;
           EXPECT_EQ(en, 0.0);
         }
@@ -162,8 +153,7 @@ TEST(NormalLaws, FiniteForExtremeInputsAndNullEnergy) {
       for (double frac : {0.2, 0.9})
         for (double vn : {50.0, -50.0, 0.0}) {
           const double mass = contact::sphere_mass(r, kRho);
-          Pair q{.gap = -frac * 2 * r, .vn = vn, .rad_i = r, .rad_j = r, .r_eff = r / 2,
-                 .m_eff = mass / 2};
+          Pair q{.gap = -frac * 2 * r, .vn = vn, .rad_i = r, .rad_j = r, .r_eff = r / 2, .m_eff = mass / 2};
           Batch b(1);
           b.set_pair(0, q);
           b.run(*m);
@@ -181,10 +171,22 @@ TEST(NormalLaws, SymmetricUnderSwap) {
   for (const auto &[name, params] : normal_laws()) {
     auto m = contact::make(name, params);
     Batch b(2);
-    b.set_pair(0, {.gap = -2e-5, .n = {0.3, -0.4, 0.866}, .vn = 0.8, .vt = {0.1, 0.2, 0.1},
-                   .r_eff = kReff, .m_eff = kMeff, .i = 3, .j = 7});
-    b.set_pair(1, {.gap = -2e-5, .n = {-0.3, 0.4, -0.866}, .vn = 0.8, .vt = {-0.1, -0.2, -0.1},
-                   .r_eff = kReff, .m_eff = kMeff, .i = 7, .j = 3});
+    b.set_pair(0, {.gap = -2e-5,
+                   .n = {0.3, -0.4, 0.866},
+                   .vn = 0.8,
+                   .vt = {0.1, 0.2, 0.1},
+                   .r_eff = kReff,
+                   .m_eff = kMeff,
+                   .i = 3,
+                   .j = 7});
+    b.set_pair(1, {.gap = -2e-5,
+                   .n = {-0.3, 0.4, -0.866},
+                   .vn = 0.8,
+                   .vt = {-0.1, -0.2, -0.1},
+                   .r_eff = kReff,
+                   .m_eff = kMeff,
+                   .i = 7,
+                   .j = 3});
     b.run(*m);
     EXPECT_EQ(b.fn[0], b.fn[1]) << name;
     EXPECT_EQ(b.e_elastic[0], b.e_elastic[1]) << name;
@@ -260,8 +262,7 @@ double clipped_restitution(double e) {
 TEST(LinearSpringDashpot, RestitutionAndCollisionTimeWithoutClip) {
   const double k = 1000.0, v0 = 1.0;
   for (double e : {0.1, 0.3, 0.5, 0.7, 0.9, 1.0}) {
-    auto m = contact::make("linear_spring_dashpot",
-                           {{"k", k}, {"restitution", e}, {"tensile_clip", false}});
+    auto m = contact::make("linear_spring_dashpot", {{"k", k}, {"restitution", e}, {"tensile_clip", false}});
     const double z = zeta_of(e);
     const double tc = kPi / std::sqrt(k / kMeff * (1 - z * z));
     const Impact r = collide(*m, v0, tc / 4000);
@@ -288,13 +289,11 @@ TEST(LinearSpringDashpot, RestitutionWithClipFollowsDampedOscillator) {
 }
 
 TEST(Hertz, ElasticImpactPeakAndDuration) {
-  auto m = contact::make("hertz", {{"youngs_modulus", kE}, {"poisson_ratio", kNu},
-                                   {"restitution", 1.0}});
+  auto m = contact::make("hertz", {{"youngs_modulus", kE}, {"poisson_ratio", kNu}, {"restitution", 1.0}});
   for (double v : {0.5, 2.0}) {
     const double dmax = std::pow(15 * kMeff * v * v / (16 * kEstar * std::sqrt(kReff)), 0.4);
     const double fmax = 4.0 / 3.0 * kEstar * std::sqrt(kReff) * std::pow(dmax, 1.5);
-    const double tc =
-        2.868 * std::pow(kMeff * kMeff / (kReff * kEstar * kEstar * v), 0.2);
+    const double tc = 2.868 * std::pow(kMeff * kMeff / (kReff * kEstar * kEstar * v), 0.2);
     const Impact r = collide(*m, v, tc / 4000);
     EXPECT_NEAR(r.delta_max, dmax, 0.01 * dmax) << v;
     EXPECT_NEAR(r.f_max, fmax, 0.01 * fmax) << v;
@@ -308,15 +307,16 @@ TEST(Hertz, RestitutionIndependentOfImpactVelocity) {
   // self-similar in the impact velocity, so e(v) is constant.
   for (double e : {0.3, 0.8}) {
     for (bool clip : {false, true}) {
-      auto m = contact::make("hertz", {{"youngs_modulus", kE}, {"poisson_ratio", kNu},
-                                       {"restitution", e}, {"tensile_clip", clip}});
+      auto m = contact::make(
+          "hertz",
+          {{"youngs_modulus", kE}, {"poisson_ratio", kNu}, {"restitution", e}, {"tensile_clip", clip}});
       const double t1 = 2.868 * std::pow(kMeff * kMeff / (kReff * kEstar * kEstar), 0.2);
       const Impact slow = collide(*m, 0.1, t1 * std::pow(0.1, -0.2) / 4000);
       const Impact fast = collide(*m, 5.0, t1 * std::pow(5.0, -0.2) / 4000);
       EXPECT_NEAR(slow.e, fast.e, 2e-3) << e << " clip " << clip;
       EXPECT_LT(slow.e, 1.0);
-      std::printf("hertz input e %.2f clip %d: measured e %.6f (v = 0.1), %.6f (v = 5)\n", e,
-                  clip ? 1 : 0, slow.e, fast.e);
+      std::printf("hertz input e %.2f clip %d: measured e %.6f (v = 0.1), %.6f (v = 5)\n", e, clip ? 1 : 0,
+                  slow.e, fast.e);
     }
   }
 }

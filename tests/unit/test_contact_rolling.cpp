@@ -39,8 +39,7 @@ TEST(RollingConstant, TorqueOpposesRollingAndIgnoresTwisting) {
     b.set_pair(0, {.gap = -1e-5, .wr = w, .r_eff = kReff, .m_eff = kMeff});
     const Vec3 tq = step(b, *m, fn);
     const Vec3 wt{w[0], w[1], 0.0};
-    expect_vec_near(tq, contact::scaled(wt, -mu_r * kReff * fn / contact::norm(wt)), 1e-18,
-                    "torque");
+    expect_vec_near(tq, contact::scaled(wt, -mu_r * kReff * fn / contact::norm(wt)), 1e-18, "torque");
     EXPECT_NEAR(contact::norm(tq), mu_r * kReff * fn, 1e-18);  // independent of |w|
   }
 }
@@ -63,8 +62,7 @@ TEST(RollingConstant, WallFriction) {
   Batch b(2, 3, true);
   b.wall_friction = {kNaN, 0.3};
   for (uint32_t w = 0; w < 2; ++w)
-    b.set_pair(w, {.gap = -1e-5, .wr = {0, 7.0, 0}, .rad_j = 0, .r_eff = kR, .m_eff = kMass,
-                   .j = w});
+    b.set_pair(w, {.gap = -1e-5, .wr = {0, 7.0, 0}, .rad_j = 0, .r_eff = kR, .m_eff = kMass, .j = w});
   step(b, *m, 0.5);
   EXPECT_NEAR(b.tqy[0], -0.02 * kR * 0.5, 1e-18);
   EXPECT_NEAR(b.tqy[1], -0.3 * kR * 0.5, 1e-18);
@@ -119,8 +117,13 @@ TEST(RollingEpsd, ReducedInertiaOfUnequalSpheresAndWall) {
   for (const Case &c : {Case{false, r1 * r2 / (r1 + r2), m1 * m2 / (m1 + m2), 1 / (1 / i1 + 1 / i2), r2},
                         Case{true, r1, m1, i1, 0.0}}) {
     Batch b(1, 3, c.wall, kDt);
-    b.set_pair(0, {.gap = -1e-5, .wr = {1.0, 0, 0}, .rad_i = r1, .rad_j = c.rj, .r_eff = c.r_eff,
-                   .m_eff = c.m_eff, .j = 0});
+    b.set_pair(0, {.gap = -1e-5,
+                   .wr = {1.0, 0, 0},
+                   .rad_i = r1,
+                   .rad_j = c.rj,
+                   .r_eff = c.r_eff,
+                   .m_eff = c.m_eff,
+                   .j = 0});
     const double k_r = 2.25 * k_n * mu_r * mu_r * c.r_eff * c.r_eff;
     const Vec3 tq = step(b, *m, 10.0);
     EXPECT_NEAR(tq[0], -k_r * kDt - 2 * ratio * std::sqrt(c.i_r * k_r), 1e-9 * k_r * kDt)
@@ -146,13 +149,11 @@ TEST(RollingEpsd, HistoryRotatesIntoNewPlaneAndClearsOutOfContact) {
 
 TEST(RollingEpsd, WallFrictionSetsLimitAndStiffness) {
   const double k_n = 1000.0, fn = 0.01;
-  auto m = contact::make("rolling_epsd",
-                         {{"friction", 0.1}, {"k_n", k_n}, {"wall_friction", 0.05}});
+  auto m = contact::make("rolling_epsd", {{"friction", 0.1}, {"k_n", k_n}, {"wall_friction", 0.05}});
   Batch b(2, 3, true, kDt);
   b.wall_friction = {kNaN, 0.2};
   for (uint32_t w = 0; w < 2; ++w)
-    b.set_pair(w, {.gap = -1e-5, .wr = {0, 0.5, 0}, .rad_j = 0, .r_eff = kR, .m_eff = kMass,
-                   .j = w});
+    b.set_pair(w, {.gap = -1e-5, .wr = {0, 0.5, 0}, .rad_j = 0, .r_eff = kR, .m_eff = kMass, .j = w});
   step(b, *m, fn);
   for (int p = 0; p < 2; ++p) {
     const double mu = p == 0 ? 0.05 : 0.2;

@@ -38,8 +38,7 @@ Vec3 step(Batch &b, const wetbed::ModelInstance &m, double fn) {
 
 TEST(CoulombHistory, StickingSpringAndDashpot) {
   const double k = 286.0, ratio = 0.4;
-  auto m = contact::make("coulomb_history",
-                         {{"k", k}, {"friction", 0.5}, {"damping_ratio", ratio}});
+  auto m = contact::make("coulomb_history", {{"k", k}, {"friction", 0.5}, {"damping_ratio", ratio}});
   Batch b(1, 3, false, kDt);
   const Vec3 vt{0.01, -0.02, 0.0};
   b.set_pair(0, {.gap = -1e-5, .n = {0, 0, 1}, .vt = vt, .r_eff = kReff, .m_eff = kMeff});
@@ -55,8 +54,7 @@ TEST(CoulombHistory, StickingSpringAndDashpot) {
 
 TEST(CoulombHistory, SlidingSaturatesAtMuFnAndKeepsConsistentHistory) {
   const double k = 286.0, mu = 0.3, fn = 2e-3, ratio = 0.2;
-  auto m = contact::make("coulomb_history",
-                         {{"k", k}, {"friction", mu}, {"damping_ratio", ratio}});
+  auto m = contact::make("coulomb_history", {{"k", k}, {"friction", mu}, {"damping_ratio", ratio}});
   Batch b(1, 3, false, kDt);
   // slow enough that the dashpot alone stays inside the cone (eta vt < mu fn)
   const Vec3 vt{0.005, 0.0, 0.0};
@@ -121,8 +119,8 @@ void check_wall_friction(const nlohmann::json &params, double mu_expected_wall0)
   b.wall_friction = {kNaN, 0.1};
   const double fn = 1e-3;
   for (uint32_t w = 0; w < 2; ++w)
-    b.set_pair(w, {.gap = -1e-5, .vt = {0.0, 0.2, 0.0}, .rad_j = 0.0, .r_eff = kR,
-                   .m_eff = kMass, .i = 5, .j = w});
+    b.set_pair(
+        w, {.gap = -1e-5, .vt = {0.0, 0.2, 0.0}, .rad_j = 0.0, .r_eff = kR, .m_eff = kMass, .i = 5, .j = w});
   for (int s = 0; s < 300; ++s) {
     b.clear_outputs();
     b.fn[0] = b.fn[1] = fn;
@@ -139,13 +137,11 @@ void check_wall_friction(const nlohmann::json &params, double mu_expected_wall0)
 }
 
 TEST(TangentialLaws, WallFrictionAndPerWallOverride) {
-  const nlohmann::json hertz = {{"youngs_modulus", 1e8}, {"poisson_ratio", 0.3},
-                                {"restitution", 0.5}};
+  const nlohmann::json hertz = {{"youngs_modulus", 1e8}, {"poisson_ratio", 0.3}, {"restitution", 0.5}};
   nlohmann::json mind = hertz;
   mind["friction"] = 0.5;
-  check_wall_friction({{"model", "coulomb_history"},
-                       {"p", {{"k", 286.0}, {"friction", 0.5}, {"wall_friction", 0.3}}}},
-                      0.3);
+  check_wall_friction(
+      {{"model", "coulomb_history"}, {"p", {{"k", 286.0}, {"friction", 0.5}, {"wall_friction", 0.3}}}}, 0.3);
   check_wall_friction({{"model", "coulomb_history"}, {"p", {{"k", 286.0}, {"friction", 0.5}}}},
                       0.5);  // null wall_friction: same as friction
   check_wall_friction({{"model", "mindlin"}, {"p", mind}}, 0.5);
@@ -157,8 +153,8 @@ TEST(CoulombHistory, TimeScale) {
   auto m = contact::make("coulomb_history", {{"k", 286.0}, {"friction", 0.5}});
   ASSERT_NE(m->desc().time_scale, nullptr);
   double steps = 0;
-  EXPECT_NEAR(m->desc().time_scale(m->self(), kMass, kR, &steps),
-              kPi * std::sqrt(2.0 / 7.0 * kMeff / 286.0), 1e-15);
+  EXPECT_NEAR(m->desc().time_scale(m->self(), kMass, kR, &steps), kPi * std::sqrt(2.0 / 7.0 * kMeff / 286.0),
+              1e-15);
   EXPECT_EQ(steps, 20.0);
 }
 
@@ -174,8 +170,8 @@ double tsuji_eta(double e, double k_t, double m_eff) {
 
 TEST(Mindlin, StickingIncrementalStiffnessAndDamping) {
   const double e = 0.5, delta = 2e-5, mu = 0.4;
-  auto m = contact::make("mindlin", {{"youngs_modulus", kE}, {"poisson_ratio", kNu},
-                                     {"friction", mu}, {"restitution", e}});
+  auto m = contact::make(
+      "mindlin", {{"youngs_modulus", kE}, {"poisson_ratio", kNu}, {"friction", mu}, {"restitution", e}});
   for (bool wall : {false, true}) {
     const double gs = wall ? kE / (2 * (1 + kNu)) / (2 - kNu) : kGstar;
     const double r = wall ? kR : kReff, meff = wall ? kMass : kMeff;
@@ -183,14 +179,18 @@ TEST(Mindlin, StickingIncrementalStiffnessAndDamping) {
     const double eta = tsuji_eta(e, k_t, meff);
     Batch b(1, 3, wall, kDt);
     const Vec3 vt{0.0, 0.003, -0.001};
-    b.set_pair(0, {.gap = -delta, .n = {1, 0, 0}, .vt = vt, .rad_j = wall ? 0.0 : kR,
-                   .r_eff = r, .m_eff = meff, .j = 0});
+    b.set_pair(0, {.gap = -delta,
+                   .n = {1, 0, 0},
+                   .vt = vt,
+                   .rad_j = wall ? 0.0 : kR,
+                   .r_eff = r,
+                   .m_eff = meff,
+                   .j = 0});
     for (int s = 1; s <= 20; ++s) {
       const Vec3 f = step(b, *m, 10.0);
       const Vec3 fe = contact::scaled(vt, -k_t * s * kDt);
       expect_vec_near(b.slot3(0), fe, 1e-12 * k_t * kDt, "F_e");
-      expect_vec_near(f, {0.0, fe[1] - eta * vt[1], fe[2] - eta * vt[2]}, 1e-12 * k_t * kDt,
-                      "ft");
+      expect_vec_near(f, {0.0, fe[1] - eta * vt[1], fe[2] - eta * vt[2]}, 1e-12 * k_t * kDt, "ft");
       EXPECT_NEAR(b.e_elastic[0], contact::dot(fe, fe) / (2 * k_t), 1e-12 * contact::dot(fe, fe) / k_t);
     }
   }
@@ -198,8 +198,8 @@ TEST(Mindlin, StickingIncrementalStiffnessAndDamping) {
 
 TEST(Mindlin, SlidingAndRotation) {
   const double e = 0.5, delta = 2e-5, mu = 0.4, fn = 1e-3;
-  auto m = contact::make("mindlin", {{"youngs_modulus", kE}, {"poisson_ratio", kNu},
-                                     {"friction", mu}, {"restitution", e}});
+  auto m = contact::make(
+      "mindlin", {{"youngs_modulus", kE}, {"poisson_ratio", kNu}, {"friction", mu}, {"restitution", e}});
   Batch b(1, 3, false, kDt);
   const Vec3 vt{0.2, 0.0, 0.0};
   b.set_pair(0, {.gap = -delta, .vt = vt, .r_eff = kReff, .m_eff = kMeff});
@@ -219,15 +219,15 @@ TEST(Mindlin, SlidingAndRotation) {
 }
 
 TEST(Mindlin, TimeScale) {
-  auto m = contact::make("mindlin", {{"youngs_modulus", kE}, {"poisson_ratio", kNu},
-                                     {"friction", 0.3}, {"restitution", 0.9}});
+  auto m = contact::make(
+      "mindlin", {{"youngs_modulus", kE}, {"poisson_ratio", kNu}, {"friction", 0.3}, {"restitution", 0.9}});
   ASSERT_NE(m->desc().time_scale, nullptr);
   const double es = kE / (2 * (1 - kNu * kNu));
   const double dmax = std::pow(15 * kMeff / (16 * es * std::sqrt(kReff)), 0.4);
   const double k_t = 8 * kGstar * std::sqrt(kReff * dmax);
   double steps = 0;
-  EXPECT_NEAR(m->desc().time_scale(m->self(), kMass, kR, &steps),
-              kPi * std::sqrt(2.0 / 7.0 * kMeff / k_t), 1e-15);
+  EXPECT_NEAR(m->desc().time_scale(m->self(), kMass, kR, &steps), kPi * std::sqrt(2.0 / 7.0 * kMeff / k_t),
+              1e-15);
   EXPECT_EQ(steps, 20.0);
 }
 

@@ -22,21 +22,30 @@ namespace {
 constexpr double kD = 3e-3, kS = kD * 1.0001;  // diameter, lattice spacing (the default)
 
 json packed_bed(double u, const char *model) {
-  return {{"schema_version", 1},
-          {"domain", {{"lo", {0, 0, 0}}, {"hi", {10 * kS, 10 * kS, 20 * kS}}}},
-          {"time", {{"dt", 1e-4}, {"end", 0.02}}},
-          {"gravity", {0, 0, 0}},
-          {"materials", {{"frozen", {{"density", 1e12}, {"diameter", kD}}}}},
-          {"particles", {{{"material", "frozen"}, {"insert", "lattice"},
-                          {"region", {{"lo", {0, 0, 4 * kS}}, {"hi", {10 * kS, 10 * kS, 16 * kS}}}}}}},
-          {"fluid",
-           {{"cells", {5, 5, 10}}, {"density", 1.2}, {"viscosity", 1.8e-5}, {"every", 1}, {"model", model},
-            {"initial_velocity", {0, 0, u}},
-            {"boundaries", {{"z_min", {{"type", "velocity_inlet"}, {"velocity", u}}}, {"z_max", "pressure_outlet"},
-                            {"walls", "free_slip"}}}}},
-          {"effects",
-           {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}}}},
-            {"drag", {{"model", "ergun"}}}}}};
+  return {
+      {"schema_version", 1},
+      {"domain", {{"lo", {0, 0, 0}}, {"hi", {10 * kS, 10 * kS, 20 * kS}}}},
+      {"time", {{"dt", 1e-4}, {"end", 0.02}}},
+      {"gravity", {0, 0, 0}},
+      {"materials", {{"frozen", {{"density", 1e12}, {"diameter", kD}}}}},
+      {"particles",
+       {{{"material", "frozen"},
+         {"insert", "lattice"},
+         {"region", {{"lo", {0, 0, 4 * kS}}, {"hi", {10 * kS, 10 * kS, 16 * kS}}}}}}},
+      {"fluid",
+       {{"cells", {5, 5, 10}},
+        {"density", 1.2},
+        {"viscosity", 1.8e-5},
+        {"every", 1},
+        {"model", model},
+        {"initial_velocity", {0, 0, u}},
+        {"boundaries",
+         {{"z_min", {{"type", "velocity_inlet"}, {"velocity", u}}},
+          {"z_max", "pressure_outlet"},
+          {"walls", "free_slip"}}}}},
+      {"effects",
+       {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}}}},
+        {"drag", {{"model", "ergun"}}}}}};
 }
 
 TEST(CouplingBeds, FixedPackedBedFollowsErgun) {

@@ -78,12 +78,15 @@ json scene_with(const json &fluid_patch, const json &drag = json()) {
 }
 
 TEST(CouplingExchange, TotalDragIsMinusWhatTheGasReceives) {
-  const json schemes[] = {"pcm", "divided", {{"scheme", "smoothed"}, {"smoothing", "gaussian"}, {"width", 4e-3}},
+  const json schemes[] = {"pcm",
+                          "divided",
+                          {{"scheme", "smoothed"}, {"smoothing", "gaussian"}, {"width", 4e-3}},
                           {{"scheme", "smoothed"}, {"smoothing", "diffusion"}, {"width", 4e-3}}};
   for (const json &vf : schemes)
     for (const char *mode : {"explicit", "semi_implicit"})
       for (const char *model : {"A", "B"}) {
-        const Scene scene = wbtest::resolve_coupled(scene_with({{"void_fraction", vf}, {"coupling", mode}, {"model", model}}));
+        const Scene scene = wbtest::resolve_coupled(
+            scene_with({{"void_fraction", vf}, {"coupling", mode}, {"model", model}}));
         Timers timers;
         Exchange ex(*scene.fluid, *scene.drag, nullptr, timers);
         const ParticleStore p = random_particles(150, 3);
@@ -114,7 +117,8 @@ TEST(CouplingExchange, TotalDragIsMinusWhatTheGasReceives) {
 TEST(CouplingExchange, ForceOnOneParticleIsTheClosureTimesTheSlip) {
   for (const char *mode : {"explicit", "semi_implicit"})
     for (const char *model : {"A", "B"}) {
-      const Scene scene = wbtest::resolve_coupled(scene_with({{"void_fraction", "pcm"}, {"coupling", mode}, {"model", model}}));
+      const Scene scene = wbtest::resolve_coupled(
+          scene_with({{"void_fraction", "pcm"}, {"coupling", mode}, {"model", model}}));
       Timers timers;
       Exchange ex(*scene.fluid, *scene.drag, nullptr, timers);
       ParticleStore p;
@@ -152,12 +156,14 @@ TEST(CouplingExchange, ForceOnOneParticleIsTheClosureTimesTheSlip) {
 
 // A cell packed far above random close packing: raised to min_eps, the volume counted.
 TEST(CouplingExchange, MinEpsGuardRaisesAndCounts) {
-  const Scene scene = wbtest::resolve_coupled(scene_with({{"void_fraction", "pcm"}, {"guards", {{"min_eps", 0.35}}}}));
+  const Scene scene =
+      wbtest::resolve_coupled(scene_with({{"void_fraction", "pcm"}, {"guards", {{"min_eps", 0.35}}}}));
   Timers timers;
   Exchange ex(*scene.fluid, *scene.drag, nullptr, timers);
   ParticleStore p;
   const double r = 1e-3, vp = 4.0 / 3.0 * kPi * r * r * r, vc = 1.25e-7;
-  for (int k = 0; k < 25; ++k) p.add(0.0026 + 1e-5 * k, 0.0025, 0.0025, r, 2500, static_cast<std::uint64_t>(k), 0);
+  for (int k = 0; k < 25; ++k)
+    p.add(0.0026 + 1e-5 * k, 0.0025, 0.0025, r, 2500, static_cast<std::uint64_t>(k), 0);
   const auto eps = ex.void_fraction(p);
   const double raw = 1 - 25 * vp / vc;
   ASSERT_LT(raw, 0.35);
@@ -173,8 +179,9 @@ TEST(CouplingExchange, MinEpsGuardRaisesAndCounts) {
 
 // A closure far too stiff for the gas step: K is clipped to relax m / dt_gas.
 TEST(CouplingExchange, DragRelaxationGuardClipsAndCounts) {
-  const Scene scene = wbtest::resolve_coupled(scene_with({{"guards", {{"max_drag_relaxation", 0.5}}}},
-                                                         {{"model", "test_drag"}, {"mode", "constant"}, {"value", 1e9}}));
+  const Scene scene =
+      wbtest::resolve_coupled(scene_with({{"guards", {{"max_drag_relaxation", 0.5}}}},
+                                         {{"model", "test_drag"}, {"mode", "constant"}, {"value", 1e9}}));
   Timers timers;
   Exchange ex(*scene.fluid, *scene.drag, nullptr, timers);
   const ParticleStore p = random_particles(20, 9);

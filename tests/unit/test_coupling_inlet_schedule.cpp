@@ -36,7 +36,8 @@ double ramp_value(double t) {
 TEST(InletSchedule, PiecewiseLinearAndConstantOutside) {
   gas::InletPatch p;
   p.ramp = test_ramp();
-  for (double t : {-1.0, 0.0, 0.0025, 0.01, 0.013, 0.02, 5.0}) EXPECT_NEAR(p.velocity_at(t), ramp_value(t), 1e-14) << t;
+  for (double t : {-1.0, 0.0, 0.0025, 0.01, 0.013, 0.02, 5.0})
+    EXPECT_NEAR(p.velocity_at(t), ramp_value(t), 1e-14) << t;
   gas::InletPatch one;
   one.ramp = {{0.3, 4.0}};
   EXPECT_EQ(one.velocity_at(0.0), 4.0);
@@ -68,7 +69,9 @@ TEST(InletSchedule, GasColumnOutletFluxFollowsTheRamp) {
     double out = 0;
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i)
-        out += g.w_face()[std::size_t(i) + std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(n[2]))] * cell_area;
+        out += g.w_face()[std::size_t(i) +
+                          std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(n[2]))] *
+               cell_area;
     const double in = 1.0 * area_const + ramp_value(t) * area_ramp;
     worst = std::max(worst, std::abs(out - in));
     scale = std::max(scale, in);
@@ -85,10 +88,12 @@ std::vector<std::string> issues_of(const json &scene) { return wbtest::coupled_i
 ::testing::AssertionResult has_issue(const std::vector<std::string> &issues, const std::string &path,
                                      const std::string &fragment) {
   for (const auto &i : issues)
-    if (i.rfind(path + ":", 0) == 0 && i.find(fragment) != std::string::npos) return ::testing::AssertionSuccess();
+    if (i.rfind(path + ":", 0) == 0 && i.find(fragment) != std::string::npos)
+      return ::testing::AssertionSuccess();
   std::string got;
   for (const auto &i : issues) got += "\n  " + i;
-  return ::testing::AssertionFailure() << "no issue at " << path << " containing '" << fragment << "'; issues:" << got;
+  return ::testing::AssertionFailure()
+         << "no issue at " << path << " containing '" << fragment << "'; issues:" << got;
 }
 
 json with_velocity(const json &velocity) {
@@ -105,11 +110,16 @@ json ramp_json(const std::vector<std::array<double, 2>> &r) {
 
 TEST(InletSchedule, SceneErrorsNameThePath) {
   const std::string v = "fluid.boundaries.z_min.velocity";
-  EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", {{0, 0.5}, {0, 1.0}}}})), v + ".ramp[1][0]", "increase strictly"));
-  EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", {{0, 0.5}, {0.1, -1.0}}}})), v + ".ramp[1][1]", ">= 0"));
-  EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", {{0, 0.5}, {0.1, 1.0, 2.0}}}})), v + ".ramp[1]", "[t (s), v (m/s)]"));
-  EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", {{0, 0.0}, {0.1, 0.0}}}})), v + ".ramp", "every velocity of the schedule is 0"));
-  EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", json::array()}})), v + ".ramp", "at least one point"));
+  EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", {{0, 0.5}, {0, 1.0}}}})), v + ".ramp[1][0]",
+                        "increase strictly"));
+  EXPECT_TRUE(
+      has_issue(issues_of(with_velocity({{"ramp", {{0, 0.5}, {0.1, -1.0}}}})), v + ".ramp[1][1]", ">= 0"));
+  EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", {{0, 0.5}, {0.1, 1.0, 2.0}}}})), v + ".ramp[1]",
+                        "[t (s), v (m/s)]"));
+  EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", {{0, 0.0}, {0.1, 0.0}}}})), v + ".ramp",
+                        "every velocity of the schedule is 0"));
+  EXPECT_TRUE(
+      has_issue(issues_of(with_velocity({{"ramp", json::array()}})), v + ".ramp", "at least one point"));
   EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", 3}})), v + ".ramp", "array"));
   EXPECT_TRUE(has_issue(issues_of(with_velocity({{"rmap", {{0, 1}}}})), v + ".rmap", "ramp"));
   EXPECT_TRUE(has_issue(issues_of(with_velocity("fast")), v, "a schedule {\"ramp\""));
@@ -120,9 +130,11 @@ TEST(InletSchedule, SceneErrorsNameThePath) {
   EXPECT_TRUE(has_issue(many, v + ".ramp[2][0]", "number"));
   // the patch form
   json s = wbtest::coupled_scene();
-  s["fluid"]["boundaries"]["z_min"] = json::array(
-      {{{"x", {0.0, 0.01}}, {"velocity", 0.5}}, {{"x", {0.01, 0.02}}, {"velocity", {{"ramp", {{0.2, 1}, {0.1, 2}}}}}}});
-  EXPECT_TRUE(has_issue(issues_of(s), "fluid.boundaries.z_min[1].velocity.ramp[1][0]", "previous point is at 0.2 s"));
+  s["fluid"]["boundaries"]["z_min"] =
+      json::array({{{"x", {0.0, 0.01}}, {"velocity", 0.5}},
+                   {{"x", {0.01, 0.02}}, {"velocity", {{"ramp", {{0.2, 1}, {0.1, 2}}}}}}});
+  EXPECT_TRUE(
+      has_issue(issues_of(s), "fluid.boundaries.z_min[1].velocity.ramp[1][0]", "previous point is at 0.2 s"));
 }
 
 TEST(InletSchedule, ResolvedFormAndChecksAtTheMaximum) {
@@ -137,7 +149,8 @@ TEST(InletSchedule, ResolvedFormAndChecksAtTheMaximum) {
   // CFL: every * dt * umax / dx with dx = 5 mm, dt = 2e-5, every = 5: 5 m/s is CFL 0.1;
   // a schedule starting at 1 m/s that reaches 300 m/s (CFL 6 > 5) is refused at start-up
   EXPECT_TRUE(issues_of(with_velocity({{"ramp", {{0, 1.0}, {1.0, 5.0}}}})).empty());
-  EXPECT_TRUE(has_issue(issues_of(with_velocity({{"ramp", {{0, 1.0}, {1.0, 300.0}}}})), "fluid.every", "300 m/s"));
+  EXPECT_TRUE(
+      has_issue(issues_of(with_velocity({{"ramp", {{0, 1.0}, {1.0, 300.0}}}})), "fluid.every", "300 m/s"));
 }
 
 // In a coupled run the inlet is evaluated at the time each gas step ends: with

@@ -66,7 +66,8 @@ TEST(CouplingKernel, EverySchemeConservesSolidVolume) {
   const ParticleStore p = random_particles(g, 400, 0.5e-3, 2.5e-3, 7);
   std::vector<double> vol(p.size());
   double total = 0;
-  for (std::size_t a = 0; a < p.size(); ++a) total += vol[a] = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[a], 3);
+  for (std::size_t a = 0; a < p.size(); ++a)
+    total += vol[a] = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[a], 3);
   for (const Case &c : kCases) {
     Kernel k(g, c.scheme, c.smooth, c.width);
     k.build(p);
@@ -208,8 +209,11 @@ TEST(CouplingKernel, GaussianWeightsFollowTheNormalDistribution) {
 // to infinity, empty cells dropped, renormalised; one cell gets weight 1. The kernel
 // multiplies by 1/dx, 1/r and 1/sum instead of dividing (its build's hot path); so does
 // this reference, so that the comparison stays bitwise.
-std::vector<std::pair<int, double>> axis_reference(int n, double lo, double dx, double x, double r, const Case &c) {
-  auto cell = [&](double y) { return static_cast<int>(std::clamp(std::floor((y - lo) * (1.0 / dx)), 0.0, n - 1.0)); };
+std::vector<std::pair<int, double>> axis_reference(int n, double lo, double dx, double x, double r,
+                                                   const Case &c) {
+  auto cell = [&](double y) {
+    return static_cast<int>(std::clamp(std::floor((y - lo) * (1.0 / dx)), 0.0, n - 1.0));
+  };
   if (c.scheme == Scheme::pcm) return {{cell(x), 1.0}};
   const bool gauss = c.scheme == Scheme::smoothed && c.smooth == Smooth::gaussian;
   const double reach = gauss ? 4.0 * c.width : r;
@@ -241,7 +245,8 @@ ParticleStore particles_on(const Grid &g, int n, unsigned seed) {
   ParticleStore p;
   const double dmin = std::min({g.dx[0], g.dx[1], g.dx[2]});
   for (int k = 0; k < n; ++k) {
-    const double r = std::uniform_real_distribution<double>(0.05 * dmin, k % 50 == 0 ? 1.3 * dmin : 0.4 * dmin)(rng);
+    const double r =
+        std::uniform_real_distribution<double>(0.05 * dmin, k % 50 == 0 ? 1.3 * dmin : 0.4 * dmin)(rng);
     double x[3];
     for (std::size_t d = 0; d < 3; ++d) {
       x[d] = g.lo[d] + std::uniform_real_distribution<double>(-r, g.n[d] * g.dx[d] + r)(rng);
@@ -338,7 +343,8 @@ TEST(CouplingKernel, FusedPassesEqualOnePassPerFieldBitwise) {
 namespace {
 // Many particles (the scatter's chunked path): the sums the header documents, written
 // plainly: per chunk of particles in particle and entry order, the chunks added in order.
-std::vector<double> chunked_reference(const Kernel &k, std::size_t cells, const std::vector<double> &q, double start) {
+std::vector<double> chunked_reference(const Kernel &k, std::size_t cells, const std::vector<double> &q,
+                                      double start) {
   const std::size_t n = q.size(), K = Kernel::kScatterChunks;
   std::vector<std::vector<double>> s(K, std::vector<double>(cells, 0.0));
   for (std::size_t c = 0; c < K; ++c)
@@ -386,7 +392,8 @@ TEST(CouplingKernel, ManyParticlesScatterInFixedChunksOnAnyThreadCount) {
       k.distribute_fields(qin, dout);
       for (std::size_t j = 0; j < m; ++j) {
         if (!diffused) {
-          EXPECT_EQ(one[j], chunked_reference(k, g.cells(), q[j], 0.5)) << c.name << " field " << j << ", " << t << " threads";
+          EXPECT_EQ(one[j], chunked_reference(k, g.cells(), q[j], 0.5))
+              << c.name << " field " << j << ", " << t << " threads";
         }
         EXPECT_EQ(fused[j], one[j]) << c.name << " field " << j << ", " << t << " threads";
         // conservation: what the cells received is what the particles gave, to round-off

@@ -22,19 +22,24 @@ constexpr double kPi = std::numbers::pi;
 // One 3 mm glass bead at rest in the middle of a closed 6 x 6 x 12 cm box of a gas with
 // mu = 1 Pa s (Re ~ 1e-4), 2 cm cells: V_p / V_cell = 0.2 %.
 json settling_scene(double mu, const char *model) {
-  return {{"schema_version", 1},
-          {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.06, 0.06, 0.12}}}},
-          {"time", {{"dt", 1e-5}, {"end", 0.012}}},
-          {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", {{0.031, 0.029, 0.07}}}}}},
-          {"walls", "box"},
-          {"fluid",
-           {{"cells", {3, 3, 6}}, {"density", 1.2}, {"viscosity", mu}, {"every", 2}, {"model", model},
-            {"void_fraction", "pcm"},
-            {"boundaries", {{"z_max", "pressure_outlet"}}}}},
-          {"effects",
-           {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}}}},
-            {"drag", {{"model", "test_drag"}, {"mode", "stokes"}}}}}};
+  return {
+      {"schema_version", 1},
+      {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.06, 0.06, 0.12}}}},
+      {"time", {{"dt", 1e-5}, {"end", 0.012}}},
+      {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
+      {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", {{0.031, 0.029, 0.07}}}}}},
+      {"walls", "box"},
+      {"fluid",
+       {{"cells", {3, 3, 6}},
+        {"density", 1.2},
+        {"viscosity", mu},
+        {"every", 2},
+        {"model", model},
+        {"void_fraction", "pcm"},
+        {"boundaries", {{"z_max", "pressure_outlet"}}}}},
+      {"effects",
+       {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}}}},
+        {"drag", {{"model", "test_drag"}, {"mode", "stokes"}}}}}};
 }
 
 TEST(CouplingRuns, SingleSphereReachesTheStokesSlip) {
@@ -54,8 +59,8 @@ TEST(CouplingRuns, SingleSphereReachesTheStokesSlip) {
     const double vp = kPi / 6 * d * d * d, weight = rp * vp * g;
     const bool b = std::string(model) == "B";
     const double eps_p = ex.particle_eps()[0];
-    const double slip = b ? (ex.drag_z()[0] - rg * g * vp) * eps_p / (3 * kPi * mu * d)
-                          : ex.drag_z()[0] / (3 * kPi * mu * d);
+    const double slip =
+        b ? (ex.drag_z()[0] - rg * g * vp) * eps_p / (3 * kPi * mu * d) : ex.drag_z()[0] / (3 * kPi * mu * d);
     EXPECT_NEAR(slip, vt, 0.01 * vt) << "model " << model;
     // buoyancy: model A through -V_p grad p (the hydrostatic gas rho_g g V_p plus the
     // pressure the particle's own push raises in its cell, of order V_p/V_cell of its
@@ -71,7 +76,8 @@ TEST(CouplingRuns, SingleSphereReachesTheStokesSlip) {
     EXPECT_EQ(fl["gas_steps"], 1 + std::llround(scene.end / 1e-5) / 2);  // steps 0, 2, 4, ...
     EXPECT_EQ(fl["guards"]["min_eps"]["cells_raised"], 0);
     EXPECT_EQ(fl["guards"]["max_drag_relaxation"]["particles_clipped"], 0);
-    for (const char *row : {"void_fraction", "gas.solve", "drag", "coupling.distribute", "coupling.interpolate"})
+    for (const char *row :
+         {"void_fraction", "gas.solve", "drag", "coupling.distribute", "coupling.interpolate"})
       EXPECT_TRUE(summary["stages"].contains(row)) << row;
   }
 }

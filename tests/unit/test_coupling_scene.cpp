@@ -78,21 +78,22 @@ TEST(CouplingScene, PatchesOfTheSourceStudy) {
   EXPECT_EQ(z.rest, gas::FaceKind::no_slip);
   EXPECT_DOUBLE_EQ(z.patches[1].velocity, 43.5);
   EXPECT_DOUBLE_EQ(z.patches[1].lo[0], 0.009);
-  EXPECT_DOUBLE_EQ(z.patches[1].lo[1], 0.0);   // y unbounded: the whole face
+  EXPECT_DOUBLE_EQ(z.patches[1].lo[1], 0.0);  // y unbounded: the whole face
   EXPECT_DOUBLE_EQ(z.patches[1].hi[1], 0.01);
 }
 
 TEST(CouplingScene, ErrorsNamePathValueAndAllowed) {
   EXPECT_TRUE(has_issue(issues_of(with("/fluid/void_fraction", "divded")), "fluid.void_fraction",
                         {"did you mean 'divided'", "pcm, divided, smoothed", "\"divded\""}));
-  EXPECT_TRUE(has_issue(issues_of(with("/fluid/void_fraction", json{{"scheme", "smoothed"}})), "fluid.void_fraction.width",
-                        {"missing required key 'width'"}));
+  EXPECT_TRUE(has_issue(issues_of(with("/fluid/void_fraction", json{{"scheme", "smoothed"}})),
+                        "fluid.void_fraction.width", {"missing required key 'width'"}));
   EXPECT_TRUE(has_issue(issues_of(with("/fluid/void_fraction", json{{"scheme", "pcm"}, {"width", 1e-3}})),
                         "fluid.void_fraction.width", {"only to the smoothed scheme"}));
   EXPECT_TRUE(has_issue(issues_of(with("/fluid/coupling", "implicit")), "fluid.coupling",
                         {"semi_implicit, explicit"}));
   EXPECT_TRUE(has_issue(issues_of(with("/fluid/model", "C")), "fluid.model", {"A, B"}));
-  EXPECT_TRUE(has_issue(issues_of(with("/fluid/cells", json{4, 0, 8})), "fluid.cells[1]", {"[1, ", "(got 0)"}));
+  EXPECT_TRUE(
+      has_issue(issues_of(with("/fluid/cells", json{4, 0, 8})), "fluid.cells[1]", {"[1, ", "(got 0)"}));
   EXPECT_TRUE(has_issue(issues_of(with("/fluid/every", 0)), "fluid.every", {"[1, "}));
   EXPECT_TRUE(has_issue(issues_of(with("/fluid/guards/min_eps", 1.5)), "fluid.guards.min_eps", {"(0, 1)"}));
   EXPECT_TRUE(has_issue(issues_of(with("/fluid/guards/min_ep", 0.3)), "fluid.guards.min_ep",
@@ -103,13 +104,16 @@ TEST(CouplingScene, ErrorsNamePathValueAndAllowed) {
   EXPECT_TRUE(has_issue(issues_of(with("/fluid/boundaries/top", "pressure_outlet")), "fluid.boundaries.top",
                         {"unknown key", "z_max"}));
   // patches: inside the face, not overlapping, on the face's own axes
-  EXPECT_TRUE(has_issue(issues_of(with("/fluid/boundaries/z_min", json::array({{{"x", {0, 0.03}}, {"velocity", 1}}}))),
-                        "fluid.boundaries.z_min[0].x", {"<= lo < hi <= 0.02"}));
-  EXPECT_TRUE(has_issue(issues_of(with("/fluid/boundaries/z_min",
-                                       json::array({{{"x", {0, 0.012}}, {"velocity", 1}}, {{"x", {0.01, 0.02}}, {"velocity", 1}}}))),
-                        "fluid.boundaries.z_min[1]", {"overlaps fluid.boundaries.z_min[0]"}));
-  EXPECT_TRUE(has_issue(issues_of(with("/fluid/boundaries/z_min", json::array({{{"z", {0, 0.01}}, {"velocity", 1}}}))),
-                        "fluid.boundaries.z_min[0].z", {"unknown key 'z'", "x, y, velocity"}));
+  EXPECT_TRUE(has_issue(
+      issues_of(with("/fluid/boundaries/z_min", json::array({{{"x", {0, 0.03}}, {"velocity", 1}}}))),
+      "fluid.boundaries.z_min[0].x", {"<= lo < hi <= 0.02"}));
+  EXPECT_TRUE(has_issue(
+      issues_of(with("/fluid/boundaries/z_min", json::array({{{"x", {0, 0.012}}, {"velocity", 1}},
+                                                             {{"x", {0.01, 0.02}}, {"velocity", 1}}}))),
+      "fluid.boundaries.z_min[1]", {"overlaps fluid.boundaries.z_min[0]"}));
+  EXPECT_TRUE(has_issue(
+      issues_of(with("/fluid/boundaries/z_min", json::array({{{"z", {0, 0.01}}, {"velocity", 1}}}))),
+      "fluid.boundaries.z_min[0].z", {"unknown key 'z'", "x, y, velocity"}));
   // an inflow needs an outlet
   EXPECT_TRUE(has_issue(issues_of(with("/fluid/boundaries/z_max", "no_slip")), "fluid.boundaries",
                         {"no face is a pressure_outlet"}));
@@ -124,7 +128,8 @@ TEST(CouplingScene, DragAndFluidNeedEachOther) {
   json no_drag = wbtest::coupled_scene();
   no_drag["effects"].erase("drag");
   EXPECT_TRUE(has_issue(issues_of(no_drag), "effects.drag", {"needs a drag closure", "test_drag"}));
-  EXPECT_TRUE(has_issue(issues_of(with("/effects/drag/model", "test_dra")), "effects.drag.model", {"test_drag"}));
+  EXPECT_TRUE(
+      has_issue(issues_of(with("/effects/drag/model", "test_dra")), "effects.drag.model", {"test_drag"}));
   EXPECT_TRUE(has_issue(issues_of(with("/effects/drag/mode", "linear")), "effects.drag.mode", {"constant"}));
 }
 
@@ -142,7 +147,8 @@ TEST(CouplingScene, NoFluidNoGrid) {
   opt.threads = 1;
   Simulation sim(scene, nullptr, opt);
   for (const auto &e : sim.timers().entries())
-    for (const char *name : {"gas.solve", "void_fraction", "drag", "coupling.distribute"}) EXPECT_NE(e.name, name);
+    for (const char *name : {"gas.solve", "void_fraction", "drag", "coupling.distribute"})
+      EXPECT_NE(e.name, name);
 }
 
 }  // namespace

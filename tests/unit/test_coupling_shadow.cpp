@@ -107,7 +107,8 @@ TEST(ShadowClosures, SchillerNaumannOverStokesIsTheClosedFormPerBin) {
   Simulation sim(scene, nullptr, opt);
   ParticleStore p = sim.particles();
   const std::size_t n = p.size();
-  for (std::size_t a = 0; a < n; ++a) p.vz[a] = -0.02 * std::pow(1.12, static_cast<double>(a));  // W to ~2 m/s
+  for (std::size_t a = 0; a < n; ++a)
+    p.vz[a] = -0.02 * std::pow(1.12, static_cast<double>(a));  // W to ~2 m/s
   Timers timers;
   coupling::Exchange ex(*scene.fluid, *scene.drag, nullptr, timers);
   shadow::Shadow sh(*scene.shadow, nullptr, null_host(), timers);
@@ -138,7 +139,8 @@ TEST(ShadowClosures, SchillerNaumannOverStokesIsTheClosedFormPerBin) {
     ASSERT_EQ(bins[k].samples, count[k]) << "bin " << k;
     if (count[k] == 0) continue;
     ++filled;
-    EXPECT_NEAR(bins[k].sum_ratio / bins[k].rated, sum[k] / count[k], 1e-12 * sum[k] / count[k]) << "bin " << k;
+    EXPECT_NEAR(bins[k].sum_ratio / bins[k].rated, sum[k] / count[k], 1e-12 * sum[k] / count[k])
+        << "bin " << k;
   }
   EXPECT_GE(filled, 3u);  // the state spans several Re bins
   EXPECT_EQ(sh.drag_total(0).samples, static_cast<double>(n));
@@ -159,29 +161,31 @@ json wet_scene(const json &shadow) {
   }
   pos.push_back({0.005, 0.005, r + g});
   vel.push_back({0.002, 0, -0.001});
-  json s = {{"schema_version", 1},
-            {"domain", {{"lo", {-0.01, -0.01, 0}}, {"hi", {0.01, 0.01, 0.02}}}},
-            {"time", {{"dt", 1e-6}, {"end", 3e-4}}},
-            {"gravity", {0, 0, 0}},
-            {"materials", {{"glass", {{"density", 2505}, {"diameter", d}}}}},
-            {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos}, {"velocities", vel}}}},
-            {"walls", "box"},
-            {"effects",
-             {{"contact",
-               {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
-                {"tangential", {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3}}}}},
-              {"cohesion",
-               {{"model", "rabinovich"},
-                {"surface_tension", 0.0721},
-                {"contact_angle_deg", 30},
-                {"viscosity", 1e-3},
-                {"liquid", {{"fraction", 0.01}}}}}}}};
+  json s = {
+      {"schema_version", 1},
+      {"domain", {{"lo", {-0.01, -0.01, 0}}, {"hi", {0.01, 0.01, 0.02}}}},
+      {"time", {{"dt", 1e-6}, {"end", 3e-4}}},
+      {"gravity", {0, 0, 0}},
+      {"materials", {{"glass", {{"density", 2505}, {"diameter", d}}}}},
+      {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos}, {"velocities", vel}}}},
+      {"walls", "box"},
+      {"effects",
+       {{"contact",
+         {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
+          {"tangential", {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3}}}}},
+        {"cohesion",
+         {{"model", "rabinovich"},
+          {"surface_tension", 0.0721},
+          {"contact_angle_deg", 30},
+          {"viscosity", 1e-3},
+          {"liquid", {{"fraction", 0.01}}}}}}}};
   if (!shadow.is_null()) s["effects"]["shadow"] = shadow;
   return s;
 }
 
 TEST(ShadowClosures, BridgeLawShadowingItselfIsOneAndTwiceTheSurfaceTensionTwo) {
-  const json same = {{"model", "rabinovich"}, {"surface_tension", 0.0721}, {"contact_angle_deg", 30}, {"viscosity", 1e-3}};
+  const json same = {
+      {"model", "rabinovich"}, {"surface_tension", 0.0721}, {"contact_angle_deg", 30}, {"viscosity", 1e-3}};
   const json shadow = {{"cohesion", {same}}};
   const RunResult with = run_scene(wet_scene(shadow), "shadow_wet_self");
   const RunResult without = run_scene(wet_scene(nullptr), "shadow_wet_none");
@@ -213,7 +217,8 @@ TEST(ShadowClosures, BridgeLawShadowingItselfIsOneAndTwiceTheSurfaceTensionTwo) 
 }
 
 TEST(ShadowClosures, AccumulatorsSurviveSaveAndLoad) {
-  const Scene scene = wbtest::resolve(wet_scene({{"cohesion", {{{"model", "willett"}, {"surface_tension", 0.07}}}}}));
+  const Scene scene =
+      wbtest::resolve(wet_scene({{"cohesion", {{{"model", "willett"}, {"surface_tension", 0.07}}}}}));
   Timers timers;
   RunOptions opt;
   opt.threads = 1;

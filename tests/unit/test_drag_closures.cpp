@@ -45,13 +45,16 @@ double tang_eq15_beta(double eps, double re) {  // Tang 2017 Eq. 15-17 literally
 }
 double koch_hill_beta(double eps, double re) {  // Tang Eq. 19-21
   const double phi = 1 - eps;
-  const double f0 = phi < 0.4 ? (1 + 3 * std::sqrt(phi / 2) + 135.0 / 64 * phi * std::log(phi) + 16.14 * phi) /
-                                    (1 + 0.681 * phi - 8.48 * phi * phi + 8.16 * std::pow(phi, 3))
-                              : 10 * phi / std::pow(eps, 3);
+  const double f0 = phi < 0.4
+                        ? (1 + 3 * std::sqrt(phi / 2) + 135.0 / 64 * phi * std::log(phi) + 16.14 * phi) /
+                              (1 + 0.681 * phi - 8.48 * phi * phi + 8.16 * std::pow(phi, 3))
+                        : 10 * phi / std::pow(eps, 3);
   const double f3 = 0.0673 + 0.212 * phi + 0.0232 / std::pow(eps, 5);
   return 18 * kMu * eps * eps * phi / (kD * kD) * (f0 + 0.5 * f3 * re);
 }
-double cd_schiller_naumann(double re) { return re < 1000 ? 24 / re * (1 + 0.15 * std::pow(re, 0.687)) : 0.44; }
+double cd_schiller_naumann(double re) {
+  return re < 1000 ? 24 / re * (1 + 0.15 * std::pow(re, 0.687)) : 0.44;
+}
 double ergun_beta(double eps, double re) {  // Tang Eq. 22, dense branch
   const double phi = 1 - eps, w = slip_of(eps, re);
   return 150 * phi * phi * kMu / (eps * kD * kD) + 1.75 * kRho * phi * w / kD;
@@ -69,7 +72,8 @@ double di_felice_force(double eps, double re) {  // Di Felice 1994
 double tenneti_2011(double eps, double re) {
   const double phi = 1 - eps;
   return (1 + 0.15 * std::pow(re, 0.687)) / std::pow(eps, 3) + 5.81 * phi / std::pow(eps, 3) +
-         0.48 * std::cbrt(phi) / std::pow(eps, 4) + std::pow(phi, 3) * re * (0.95 + 0.61 * std::pow(phi, 3) / (eps * eps));
+         0.48 * std::cbrt(phi) / std::pow(eps, 4) +
+         std::pow(phi, 3) * re * (0.95 + 0.61 * std::pow(phi, 3) / (eps * eps));
 }
 double schiller_naumann_force(double eps, double re) {  // isolated sphere at slip W
   const double w = slip_of(eps, re), re_p = kRho * kD * w / kMu;
@@ -79,7 +83,8 @@ double schiller_naumann_force(double eps, double re) {  // isolated sphere at sl
 struct Point {
   double eps, re;
 };
-const Point kPoints[] = {{0.4, 10}, {0.45, 1000}, {0.55, 200}, {0.7, 50}, {0.85, 500}, {0.9, 3}, {0.95, 2000}};
+const Point kPoints[] = {{0.4, 10},   {0.45, 1000}, {0.55, 200}, {0.7, 50},
+                         {0.85, 500}, {0.9, 3},     {0.95, 2000}};
 
 void expect_rel(double got, double want, double tol, const std::string &what) {
   EXPECT_NEAR(got, want, tol * std::abs(want)) << what;
@@ -101,15 +106,18 @@ struct DragFixture {
 // every EveryDragClosure test of that model fails, and so does EveryRegisteredModelHasAFixture.
 const std::map<std::string, DragFixture> kFixtures{
     {"beetstra", {beetstra_2007}},
-    {"beetstra_tang2017_as_printed", {[](double e, double r) { return f_from_beta(tang_eq15_beta(e, r), e); }}},
+    {"beetstra_tang2017_as_printed",
+     {[](double e, double r) { return f_from_beta(tang_eq15_beta(e, r), e); }}},
     {"koch_hill", {[](double e, double r) { return f_from_beta(koch_hill_beta(e, r), e); }}},
     {"ergun", {[](double e, double r) { return f_from_beta(ergun_beta(e, r), e); }, 0.0}},
     {"wen_yu", {[](double e, double r) { return f_from_beta(wen_yu_beta(e, r), e); }}},
     {"gidaspow",
      {[](double e, double r) { return f_from_beta(e <= 0.8 ? ergun_beta(e, r) : wen_yu_beta(e, r), e); }}},
-    {"di_felice", {[](double e, double r) { return f_from_force(di_felice_force(e, r), e, r); }, 4.8 * 4.8 / 24}},
+    {"di_felice",
+     {[](double e, double r) { return f_from_force(di_felice_force(e, r), e, r); }, 4.8 * 4.8 / 24}},
     {"tenneti", {tenneti_2011}},
-    {"schiller_naumann", {[](double e, double r) { return f_from_force(schiller_naumann_force(e, r), e, r); }}},
+    {"schiller_naumann",
+     {[](double e, double r) { return f_from_force(schiller_naumann_force(e, r), e, r); }}},
     {"stokes", {[](double e, double r) { return f_from_force(3 * kPi * kMu * kD * slip_of(e, r), e, r); }}},
 };
 
@@ -132,7 +140,8 @@ TEST_P(EveryDragClosure, MatchesItsPublishedFormula) {
   const DragFixture *f = fixture();
   if (!f) return;
   const std::string &m = GetParam();
-  for (const Point p : kPoints) expect_rel(drag::f_hat(m, p.eps, p.re), f->reference(p.eps, p.re), 1e-12, where(m, p));
+  for (const Point p : kPoints)
+    expect_rel(drag::f_hat(m, p.eps, p.re), f->reference(p.eps, p.re), 1e-12, where(m, p));
 }
 
 TEST_P(EveryDragClosure, StokesLimitAtReZeroAndEpsOne) {
@@ -181,7 +190,8 @@ TEST_P(EveryDragClosure, FiniteAndPositiveOnADenseGridIncludingReZero) {
 
 TEST_P(EveryDragClosure, InvalidInputIsReportedWithTheParticle) {
   const std::string &m = GetParam();
-  for (Point bad : {Point{0.0, 1}, Point{1.5, 1}, Point{std::nan(""), 1}, Point{0.5, -1}, Point{0.5, HUGE_VAL}}) {
+  for (Point bad :
+       {Point{0.0, 1}, Point{1.5, 1}, Point{std::nan(""), 1}, Point{0.5, -1}, Point{0.5, HUGE_VAL}}) {
     const drag::Result r = drag::run(drag::instance(m), {0.5, 0.6, bad.eps}, {1, 2, bad.re});
     EXPECT_NE(r.rc, 0) << m;
     EXPECT_NE(r.error.find("particle 2"), std::string::npos) << m << ": " << r.error;
@@ -190,7 +200,7 @@ TEST_P(EveryDragClosure, InvalidInputIsReportedWithTheParticle) {
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryDragClosure,
                          ::testing::ValuesIn(wbtest::stage_models_or_empty([] { return &drag::registry(); },
-                                                                            {WB_STAGE_DRAG})),
+                                                                           {WB_STAGE_DRAG})),
                          wbtest::model_param_name);
 
 TEST(DragClosures, EveryRegisteredModelHasAFixture) {
@@ -201,7 +211,8 @@ TEST(DragClosures, EveryRegisteredModelHasAFixture) {
   for (const auto &m : wbtest::missing_fixtures(models, kFixtures))
     ADD_FAILURE() << wbtest::no_fixture_message("drag", m, "libwetbed_drag.so", kFixtureWhere, kFixtureWhat);
   for (const auto &m : wbtest::stale_fixtures(models, kFixtures))
-    ADD_FAILURE() << "kFixtures names '" << m << "', which libwetbed_drag.so does not list (renamed or removed?)";
+    ADD_FAILURE() << "kFixtures names '" << m
+                  << "', which libwetbed_drag.so does not list (renamed or removed?)";
 }
 
 TEST(DragClosures, AModelWithoutFixtureIsReportedByName) {
@@ -227,7 +238,8 @@ TEST(DragClosures, TangsBeetstraWithTheOneOverEpsRestoredIsBeetstra) {
     const double k2 = 0.413 * 18 / 24 * (1 / e + 3 * e * phi + 8.4 * std::pow(r, -0.343)) /
                       (1 + std::pow(10, 3 * phi) * std::pow(r, 2 * e - 2.5));
     const double beta = k1 * kMu * phi * phi / (kD * kD * e) + k2 * kMu * phi * r / (kD * kD * e);
-    expect_rel(drag::f_hat("beetstra", e, r), f_from_beta(beta, e), 1e-12, where("beetstra vs Tang+1/eps", p));
+    expect_rel(drag::f_hat("beetstra", e, r), f_from_beta(beta, e), 1e-12,
+               where("beetstra vs Tang+1/eps", p));
   }
 }
 
@@ -239,8 +251,8 @@ TEST(DragClosures, GidaspowJumpsAtEpsPointEight) {
     const double lo = drag::f_hat("gidaspow", below, re), hi = drag::f_hat("gidaspow", above, re);
     expect_rel(lo, ergun, 1e-12, "Ergun side");
     expect_rel(hi, wen_yu, 1e-12, "Wen-Yu side");
-    std::printf("gidaspow at eps = 0.8, Re = %g: Ergun f_hat = %.6g, Wen-Yu f_hat = %.6g, jump x%.4f\n", re, lo,
-                hi, lo / hi);
+    std::printf("gidaspow at eps = 0.8, Re = %g: Ergun f_hat = %.6g, Wen-Yu f_hat = %.6g, jump x%.4f\n", re,
+                lo, hi, lo / hi);
     // the jump is real: 15 % at Re = 0, 6 % at Re = 1 (smallest), a factor 3.7 at Re = 1000
     EXPECT_GT(lo / hi, 1.05) << "Re = " << re;
   }
@@ -253,15 +265,16 @@ TEST(DragClosures, TangAsPrintedBeetstraGives45PercentAtEps04Re1000) {
   const double printed = drag::f_hat("beetstra_tang2017_as_printed", 0.4, 1000);
   const double beetstra = drag::f_hat("beetstra", 0.4, 1000);
   std::printf("as-printed / Beetstra at eps = 0.4, Re = 1000: %.4f\n", printed / beetstra);
-  expect_rel(printed / beetstra, f_from_beta(tang_eq15_beta(0.4, 1000), 0.4) / beetstra_2007(0.4, 1000), 1e-12,
-             "ratio");
+  expect_rel(printed / beetstra, f_from_beta(tang_eq15_beta(0.4, 1000), 0.4) / beetstra_2007(0.4, 1000),
+             1e-12, "ratio");
   EXPECT_NEAR(printed / beetstra, 0.45, 0.005);
   // the viscous parts agree: same drag at Re = 0
   EXPECT_DOUBLE_EQ(drag::f_hat("beetstra_tang2017_as_printed", 0.4, 0), drag::f_hat("beetstra", 0.4, 0));
 }
 
 TEST(DragClosures, KochHillBranchesMeetWithinOnePercentAtPhiPointFour) {
-  const double lo = drag::f_hat("koch_hill", std::nextafter(0.6, 1.0), 0), hi = drag::f_hat("koch_hill", 0.6, 0);
+  const double lo = drag::f_hat("koch_hill", std::nextafter(0.6, 1.0), 0),
+               hi = drag::f_hat("koch_hill", 0.6, 0);
   EXPECT_NEAR(lo / hi, 1.0, 0.012);
   EXPECT_NEAR(hi, 0.6 * 10 * 0.4 / std::pow(0.6, 3), 1e-12);
 }

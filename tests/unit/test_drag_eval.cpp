@@ -102,7 +102,8 @@ TEST(EvalDrag, LogSweepAndCsvForOnePoint) {
 void expect_error(const std::vector<std::string> &args, const std::vector<std::string> &needles) {
   const auto r = run_wetbed(args);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  for (const auto &n : needles) EXPECT_NE(r.output.find(n), std::string::npos) << "missing '" << n << "' in\n" << r.output;
+  for (const auto &n : needles)
+    EXPECT_NE(r.output.find(n), std::string::npos) << "missing '" << n << "' in\n" << r.output;
 }
 
 TEST(EvalDrag, ErrorsNameTheKeyAndWhatIsAllowed) {

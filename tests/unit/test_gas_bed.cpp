@@ -81,7 +81,8 @@ TEST(GasJet, FortyFiveMetresPerSecondIntoLowEpsStaysStable) {
   for (int f = 0; f < 4; ++f) s.faces[std::size_t(f)].kind = FaceKind::no_slip;
   auto &in = s.faces[int(FaceId::z_min)];
   in.kind = FaceKind::velocity_inlet;
-  in.patches = {InletPatch{{0.0, -1e300}, {0.07, 1e300}, 2.4}, InletPatch{{0.07, -1e300}, {0.08, 1e300}, 45.0},
+  in.patches = {InletPatch{{0.0, -1e300}, {0.07, 1e300}, 2.4},
+                InletPatch{{0.07, -1e300}, {0.08, 1e300}, 45.0},
                 InletPatch{{0.08, -1e300}, {0.15, 1e300}, 2.4}};
   s.faces[int(FaceId::z_max)].kind = FaceKind::pressure_outlet;
   GasSolver g(s);
@@ -92,7 +93,8 @@ TEST(GasJet, FortyFiveMetresPerSecondIntoLowEpsStaysStable) {
       for (int i = 0; i < 15; ++i) {
         eps[cell(g, i, j, kz)] = eps_bed;
         // Ergun's coefficient at a 10 m/s slip: beta = 150 (1-e)^2 mu/(e d^2) + 1.75 (1-e) rho |u|/d
-        k[cell(g, i, j, kz)] = 150 * (1 - eps_bed) * (1 - eps_bed) * mu / (eps_bed * d * d) + 1.75 * (1 - eps_bed) * rho * 10 / d;
+        k[cell(g, i, j, kz)] = 150 * (1 - eps_bed) * (1 - eps_bed) * mu / (eps_bed * d * d) +
+                               1.75 * (1 - eps_bed) * rho * 10 / d;
       }
   g.set_void_fraction(eps);
   g.set_exchange(k, zero, zero, zero);
@@ -112,7 +114,8 @@ TEST(GasJet, FortyFiveMetresPerSecondIntoLowEpsStaysStable) {
   double outflow = 0;
   const auto n = g.cells();
   for (int j = 0; j < 2; ++j)
-    for (int i = 0; i < 15; ++i) outflow += g.w_face()[std::size_t(i) + 15 * (std::size_t(j) + 2 * std::size_t(n[2]))] * 0.01 * 0.01;
+    for (int i = 0; i < 15; ++i)
+      outflow += g.w_face()[std::size_t(i) + 15 * (std::size_t(j) + 2 * std::size_t(n[2]))] * 0.01 * 0.01;
   EXPECT_NEAR(outflow, inflow, 1e-5 * inflow);  // to the pressure solve's tolerance
   for (double v : g.p()) EXPECT_TRUE(std::isfinite(v));
   // the bed's pressure drop is bounded by its resistance at the jet's and the sections' flows

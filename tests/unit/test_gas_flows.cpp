@@ -80,7 +80,8 @@ class GasMassConservation : public ::testing::TestWithParam<const char *> {};
 TEST_P(GasMassConservation, PerCellWithChangingVoidFraction) {
   GasSettings s = column({8, 3, 30}, {0.08, 0.03, 0.3}, 0.0, FaceKind::no_slip, FaceKind::no_slip);
   auto &inlet = s.faces[int(FaceId::z_min)];
-  inlet.patches = {InletPatch{{0.0, -1e300}, {0.035, 1e300}, 1.5}, InletPatch{{0.035, -1e300}, {0.045, 1e300}, 20.0},
+  inlet.patches = {InletPatch{{0.0, -1e300}, {0.035, 1e300}, 1.5},
+                   InletPatch{{0.035, -1e300}, {0.045, 1e300}, 20.0},
                    InletPatch{{0.045, -1e300}, {0.08, 1e300}, 1.5}};
   s.tolerance = 1e-10;
   s.linear_solver = GetParam();
@@ -104,9 +105,15 @@ TEST_P(GasMassConservation, PerCellWithChangingVoidFraction) {
     factorizations += rep.factorizations;
     // recompute the continuity residual from the face velocities, independently
     const auto n = g.cells();
-    const auto fx = [&](int i, int j, int k) { return std::size_t(i) + std::size_t(n[0] + 1) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k)); };
-    const auto fy = [&](int i, int j, int k) { return std::size_t(i) + std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1] + 1) * std::size_t(k)); };
-    const auto fz = [&](int i, int j, int k) { return std::size_t(i) + std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k)); };
+    const auto fx = [&](int i, int j, int k) {
+      return std::size_t(i) + std::size_t(n[0] + 1) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
+    };
+    const auto fy = [&](int i, int j, int k) {
+      return std::size_t(i) + std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1] + 1) * std::size_t(k));
+    };
+    const auto fz = [&](int i, int j, int k) {
+      return std::size_t(i) + std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * std::size_t(k));
+    };
     auto e = [&](int i, int j, int k) { return eps[cell(g, i, j, k)]; };
     auto ef = [&](int axis, int i, int j, int k) {  // gas fraction on the low face of cell (i, j, k)
       std::array<int, 3> q{i, j, k};
@@ -120,9 +127,13 @@ TEST_P(GasMassConservation, PerCellWithChangingVoidFraction) {
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
         for (int i = 0; i < n[0]; ++i) {
-          const double div = (ef(0, i + 1, j, k) * g.u_face()[fx(i + 1, j, k)] - ef(0, i, j, k) * g.u_face()[fx(i, j, k)]) / dx +
-                             (ef(1, i, j + 1, k) * g.v_face()[fy(i, j + 1, k)] - ef(1, i, j, k) * g.v_face()[fy(i, j, k)]) / dx +
-                             (ef(2, i, j, k + 1) * g.w_face()[fz(i, j, k + 1)] - ef(2, i, j, k) * g.w_face()[fz(i, j, k)]) / dz;
+          const double div =
+              (ef(0, i + 1, j, k) * g.u_face()[fx(i + 1, j, k)] - ef(0, i, j, k) * g.u_face()[fx(i, j, k)]) /
+                  dx +
+              (ef(1, i, j + 1, k) * g.v_face()[fy(i, j + 1, k)] - ef(1, i, j, k) * g.v_face()[fy(i, j, k)]) /
+                  dx +
+              (ef(2, i, j, k + 1) * g.w_face()[fz(i, j, k + 1)] - ef(2, i, j, k) * g.w_face()[fz(i, j, k)]) /
+                  dz;
           const double ddt = (e(i, j, k) - eps_prev[cell(g, i, j, k)]) / dt;
           worst = std::max(worst, std::abs(div + ddt));
           accumulation += ddt * dx * dx * dz;

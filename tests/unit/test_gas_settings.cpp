@@ -54,18 +54,27 @@ TEST(GasSettings, EachInvalidSettingIsNamed) {
       {[](GasSettings &s) { s.max_iterations = 0; }, "fluid.max_iterations"},
       {[](GasSettings &s) { s.momentum_tolerance = 2; }, "fluid.momentum_tolerance"},
       {[](GasSettings &s) { s.faces[int(FaceId::z_min)].patches.clear(); }, "fluid.faces.z_min.patches"},
-      {[](GasSettings &s) { s.faces[int(FaceId::z_min)].patches[0].velocity = -1; }, "fluid.faces.z_min.patches[0].velocity"},
-      {[](GasSettings &s) { s.faces[int(FaceId::z_min)].patches[0] = InletPatch{{1.0, 0}, {2.0, 1}, 1}; }, "fluid.faces.z_min.patches[0]"},
+      {[](GasSettings &s) { s.faces[int(FaceId::z_min)].patches[0].velocity = -1; },
+       "fluid.faces.z_min.patches[0].velocity"},
       {[](GasSettings &s) {
-         s.faces[int(FaceId::z_min)].patches = {InletPatch{{0, 0}, {0.03, 1}, 1}, InletPatch{{0.02, 0}, {0.04, 1}, 1}};
-       }, "fluid.faces.z_min.patches[1]"},
-      {[](GasSettings &s) { s.faces[int(FaceId::z_min)].rest = FaceKind::pressure_outlet; }, "fluid.faces.z_min.rest"},
-      {[](GasSettings &s) { s.faces[int(FaceId::x_min)].patches = {InletPatch{}}; }, "fluid.faces.x_min.patches"},
+         s.faces[int(FaceId::z_min)].patches[0] = InletPatch{{1.0, 0}, {2.0, 1}, 1};
+       },
+       "fluid.faces.z_min.patches[0]"},
+      {[](GasSettings &s) {
+         s.faces[int(FaceId::z_min)].patches = {InletPatch{{0, 0}, {0.03, 1}, 1},
+                                                InletPatch{{0.02, 0}, {0.04, 1}, 1}};
+       },
+       "fluid.faces.z_min.patches[1]"},
+      {[](GasSettings &s) { s.faces[int(FaceId::z_min)].rest = FaceKind::pressure_outlet; },
+       "fluid.faces.z_min.rest"},
+      {[](GasSettings &s) { s.faces[int(FaceId::x_min)].patches = {InletPatch{}}; },
+       "fluid.faces.x_min.patches"},
       {[](GasSettings &s) { s.faces[int(FaceId::z_max)].kind = FaceKind::no_slip; }, "fluid.faces"},
       {[](GasSettings &s) {
          s.faces[int(FaceId::x_max)].kind = FaceKind::pressure_outlet;
          s.cells[0] = 1;
-       }, "fluid.faces.x_max.kind"},
+       },
+       "fluid.faces.x_max.kind"},
   };
   for (const Case &c : cases) {
     GasSettings s = valid();

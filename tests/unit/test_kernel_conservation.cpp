@@ -40,8 +40,13 @@ json gas_scene(const json &contact) {
           {"time", {{"dt", kDt}, {"end", 1}}},
           {"gravity", {0, 0, 0}},
           {"materials", {{"glass", {{"density", 2500}, {"diameter", 2e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos},
-                          {"velocities", vel}, {"angular_velocities", spin}, {"diameters", dia}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "list"},
+             {"positions", pos},
+             {"velocities", vel},
+             {"angular_velocities", spin},
+             {"diameters", dia}}}},
           {"effects", {{"contact", contact}}}};
 }
 
@@ -78,21 +83,27 @@ struct Combination {
 std::vector<Combination> combinations() {
   const json linear = {{"model", "linear_spring_dashpot"}, {"k", 1e4}, {"restitution", 0.7}};
   const json coulomb = {{"model", "coulomb_history"}, {"k", 2857}, {"friction", 0.5}, {"damping_ratio", 0.1}};
-  const json hertz = {{"model", "hertz"}, {"youngs_modulus", 5e7}, {"poisson_ratio", 0.3}, {"restitution", 0.7}};
-  const json mindlin = {{"model", "mindlin"}, {"youngs_modulus", 5e7}, {"poisson_ratio", 0.3},
-                        {"friction", 0.5}, {"restitution", 0.7}};
+  const json hertz = {
+      {"model", "hertz"}, {"youngs_modulus", 5e7}, {"poisson_ratio", 0.3}, {"restitution", 0.7}};
+  const json mindlin = {{"model", "mindlin"},
+                        {"youngs_modulus", 5e7},
+                        {"poisson_ratio", 0.3},
+                        {"friction", 0.5},
+                        {"restitution", 0.7}};
   const json epsd = {{"model", "rolling_epsd"}, {"friction", 0.1}, {"k_n", 1e4}, {"damping_ratio", 0.3}};
   const json rconst = {{"model", "rolling_constant"}, {"friction", 0.1}};
   return {{"linear+coulomb", {{"normal", linear}, {"tangential", coulomb}}},
           {"hertz+mindlin", {{"normal", hertz}, {"tangential", mindlin}}},
           {"hertz+mindlin+rolling_epsd", {{"normal", hertz}, {"tangential", mindlin}, {"rolling", epsd}}},
-          {"linear+coulomb+rolling_constant", {{"normal", linear}, {"tangential", coulomb}, {"rolling", rconst}}}};
+          {"linear+coulomb+rolling_constant",
+           {{"normal", linear}, {"tangential", coulomb}, {"rolling", rconst}}}};
 }
 
 // Without a tangential stage: central normal forces and rolling couples only.
 std::vector<Combination> central_combinations() {
   const json linear = {{"model", "linear_spring_dashpot"}, {"k", 1e4}, {"restitution", 0.7}};
-  const json hertz = {{"model", "hertz"}, {"youngs_modulus", 5e7}, {"poisson_ratio", 0.3}, {"restitution", 0.7}};
+  const json hertz = {
+      {"model", "hertz"}, {"youngs_modulus", 5e7}, {"poisson_ratio", 0.3}, {"restitution", 0.7}};
   const json epsd = {{"model", "rolling_epsd"}, {"friction", 0.1}, {"k_n", 1e4}, {"damping_ratio", 0.3}};
   const json rconst = {{"model", "rolling_constant"}, {"friction", 0.1}};
   return {{"linear", {{"normal", linear}}},

@@ -44,14 +44,19 @@ json bed() {
           {"time", {{"dt", 2e-6}, {"end", 1}}},
           {"neighbour", {{"sort_every", 50}}},
           {"materials", {{"glass", {{"density", 2500}, {"diameter", 2e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos},
-                          {"velocities", vel}, {"angular_velocities", spin}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "list"},
+             {"positions", pos},
+             {"velocities", vel},
+             {"angular_velocities", spin}}}},
           {"walls", "box"},
           {"effects",
            {{"contact",
              {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1e4}, {"restitution", 0.6}}},
               {"tangential", {{"model", "coulomb_history"}, {"k", 2857}, {"friction", 0.4}}},
-              {"rolling", {{"model", "rolling_epsd"}, {"friction", 0.1}, {"k_n", 1e4}, {"damping_ratio", 0.3}}}}}}}};
+              {"rolling",
+               {{"model", "rolling_epsd"}, {"friction", 0.1}, {"k_n", 1e4}, {"damping_ratio", 0.3}}}}}}}};
 }
 
 struct Snapshot {
@@ -125,8 +130,12 @@ json pour(int seed) {
           {"time", {{"dt", 5e-6}, {"end", 0.02}}},
           {"neighbour", {{"sort_every", 400}}},
           {"materials", {{"glass", {{"density", 2500}, {"diameter", 2e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", 400}, {"seed", seed},
-                          {"velocity", {0.1, 0, -0.3}}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "random_pack"},
+             {"count", 400},
+             {"seed", seed},
+             {"velocity", {0.1, 0, -0.3}}}}},
           {"walls", "box"},
           {"effects",
            {{"contact",

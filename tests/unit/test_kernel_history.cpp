@@ -38,19 +38,22 @@ json pile(double skin, int sort_every) {
       vel.push_back({0, 0, 0});
     }
   const double L = 2 * kR + 3 * s + 1e-5;
-  return {{"schema_version", 1},
-          {"domain", {{"lo", {0, 0, 0}}, {"hi", {L, L, 0.01}}}},
-          {"time", {{"dt", 2e-6}, {"end", 1}}},
-          {"neighbour", {{"skin", skin}, {"sort_every", sort_every}}},
-          {"materials", {{"glass", {{"density", 2500}, {"diameter", kD}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos}, {"velocities", vel}}}},
-          {"walls", "box"},
-          {"body_forces", {{{"region", {{"lo", {0, 0, 2.2 * kR}}, {"hi", {L, L, 0.01}}}}, {"acceleration", {2.0, 0, 0}}}}},
-          {"effects",
-           {{"contact",
-             {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1e4}, {"restitution", 0.5}}},
-              {"tangential", {{"model", "coulomb_history"}, {"k", 2857}, {"friction", 0.5}}},
-              {"rolling", {{"model", "rolling_epsd"}, {"friction", 0.1}, {"k_n", 1e4}, {"damping_ratio", 0.3}}}}}}}};
+  return {
+      {"schema_version", 1},
+      {"domain", {{"lo", {0, 0, 0}}, {"hi", {L, L, 0.01}}}},
+      {"time", {{"dt", 2e-6}, {"end", 1}}},
+      {"neighbour", {{"skin", skin}, {"sort_every", sort_every}}},
+      {"materials", {{"glass", {{"density", 2500}, {"diameter", kD}}}}},
+      {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos}, {"velocities", vel}}}},
+      {"walls", "box"},
+      {"body_forces",
+       {{{"region", {{"lo", {0, 0, 2.2 * kR}}, {"hi", {L, L, 0.01}}}}, {"acceleration", {2.0, 0, 0}}}}},
+      {"effects",
+       {{"contact",
+         {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1e4}, {"restitution", 0.5}}},
+          {"tangential", {{"model", "coulomb_history"}, {"k", 2857}, {"friction", 0.5}}},
+          {"rolling",
+           {{"model", "rolling_epsd"}, {"friction", 0.1}, {"k_n", 1e4}, {"damping_ratio", 0.3}}}}}}}};
 }
 
 struct State {
@@ -76,8 +79,8 @@ double max_spring(const NeighbourList &nl) {
 
 TEST(KernelHistory, SurvivesRebuildsAndResorting) {
   constexpr int kSteps = 3000;
-  const Scene a_scene = wbtest::resolve(pile(0.02, 0));     // skin 10 d: never rebuilt
-  const Scene b_scene = wbtest::resolve(pile(1e-12, 1));    // rebuilt on any motion, re-sorted
+  const Scene a_scene = wbtest::resolve(pile(0.02, 0));   // skin 10 d: never rebuilt
+  const Scene b_scene = wbtest::resolve(pile(1e-12, 1));  // rebuilt on any motion, re-sorted
   RunOptions opt;
   opt.threads = 1;
   Simulation a(a_scene, nullptr, opt), b(b_scene, nullptr, opt);
@@ -115,10 +118,10 @@ TEST(KernelHistory, SurvivesRebuildsAndResorting) {
   EXPECT_LT(worst_x, 1e-11 * kD);
   EXPECT_LT(worst_v, 1e-8 * vmax);
   EXPECT_LT(worst_w, 1e-8 * wmax);
-  std::printf("  builds %llu vs %llu; max differences: x %.2e m, v %.2e (of %.2e) m/s, w %.2e (of %.2e) rad/s\n",
-              static_cast<unsigned long long>(a.neighbours().builds()),
-              static_cast<unsigned long long>(b.neighbours().builds()), worst_x, worst_v, vmax,
-              worst_w, wmax);
+  std::printf(
+      "  builds %llu vs %llu; max differences: x %.2e m, v %.2e (of %.2e) m/s, w %.2e (of %.2e) rad/s\n",
+      static_cast<unsigned long long>(a.neighbours().builds()),
+      static_cast<unsigned long long>(b.neighbours().builds()), worst_x, worst_v, vmax, worst_w, wmax);
 }
 
 }  // namespace

@@ -31,8 +31,7 @@ ParticleStore random_particles(std::size_t n, double lo, double hi, double out, 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> pos(lo - out, hi + out), rad(0.5e-3, 2e-3);
   ParticleStore p;
-  for (std::size_t k = 0; k < n; ++k)
-    p.add(pos(rng), pos(rng), pos(rng), rad(rng), 2500, k, 0);
+  for (std::size_t k = 0; k < n; ++k) p.add(pos(rng), pos(rng), pos(rng), rad(rng), 2500, k, 0);
   return p;
 }
 
@@ -98,8 +97,8 @@ void check_list(const ParticleStore &p, const NeighbourList &nl, const std::vect
   EXPECT_TRUE(got == want) << what << ": the list differs from the brute-force search";
   const auto wwant = brute_wall_pairs(p, walls, extra);
   const auto wgot = listed_wall_pairs(p, nl.wall_pairs(), walls.size());
-  EXPECT_TRUE(wgot == wwant) << what << ": wall pairs differ (" << wgot.size() << " vs "
-                             << wwant.size() << ")";
+  EXPECT_TRUE(wgot == wwant) << what << ": wall pairs differ (" << wgot.size() << " vs " << wwant.size()
+                             << ")";
   EXPECT_GT(want.size(), p.size() / 2) << "too few pairs for a meaningful test";
   EXPECT_GT(wwant.size(), 10u) << "too few wall pairs for a meaningful test";
 }
@@ -156,8 +155,7 @@ INSTANTIATE_TEST_SUITE_P(SerialAndThreaded, NeighbourBruteForce, ::testing::Valu
 TEST(NeighbourInSimulation, ListAlwaysHoldsTheCurrentContacts) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
-  nlohmann::json pos = nlohmann::json::array(), vel = nlohmann::json::array(),
-                 dia = nlohmann::json::array();
+  nlohmann::json pos = nlohmann::json::array(), vel = nlohmann::json::array(), dia = nlohmann::json::array();
   // 10 x 10 x 10 lattice, spacing 2.2 mm, diameters 1.6 .. 2.0 mm, speeds up to 1 m/s
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 10; ++j)
@@ -173,11 +171,17 @@ TEST(NeighbourInSimulation, ListAlwaysHoldsTheCurrentContacts) {
       {"gravity", {0, 0, -9.81}},
       {"neighbour", {{"skin", 2e-4}, {"sort_every", 7}}},
       {"materials", {{"glass", {{"density", 2500}, {"diameter", 2e-3}}}}},
-      {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos},
-                      {"velocities", vel}, {"diameters", dia}}}},
+      {"particles",
+       {{{"material", "glass"},
+         {"insert", "list"},
+         {"positions", pos},
+         {"velocities", vel},
+         {"diameters", dia}}}},
       {"walls", "box"},
-      {"effects", {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1e4}, {"restitution", 0.8}}},
-                                {"tangential", {{"model", "coulomb_history"}, {"k", 2857}, {"friction", 0.3}}}}}}}};
+      {"effects",
+       {{"contact",
+         {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1e4}, {"restitution", 0.8}}},
+          {"tangential", {{"model", "coulomb_history"}, {"k", 2857}, {"friction", 0.3}}}}}}}};
   const Scene scene = wbtest::resolve(j);
   RunOptions opt;
   opt.threads = 1;

@@ -30,19 +30,20 @@ json outlet_scene() {
     pos.push_back({-0.008 + 0.0032 * k, -0.005, 0.010});
     vel.push_back({0, 0, 0.5});
   }
-  return {{"schema_version", 1},
-          {"domain", {{"lo", {-0.01, -0.01, 0}}, {"hi", {0.01, 0.01, 0.02}}}},
-          {"time", {{"dt", 2e-6}, {"end", 0.03}}},
-          {"gravity", {0, 0, 0}},
-          {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos}, {"velocities", vel}}}},
-          {"walls", {{{"name", "bottom"}, {"plane", "z_min"}, {"outlet", true}},
-                     {{"name", "lid"}, {"plane", "z_max"}}}},
-          {"effects",
-           {{"contact",
-             {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
-              {"tangential", {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3}}}}},
-            {"analysis", {{{"model", "trajectory"}, {"every", 1e-4}, {"ids", {0, 4, 5, 6, 11}}}}}}}};
+  return {
+      {"schema_version", 1},
+      {"domain", {{"lo", {-0.01, -0.01, 0}}, {"hi", {0.01, 0.01, 0.02}}}},
+      {"time", {{"dt", 2e-6}, {"end", 0.03}}},
+      {"gravity", {0, 0, 0}},
+      {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
+      {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", pos}, {"velocities", vel}}}},
+      {"walls",
+       {{{"name", "bottom"}, {"plane", "z_min"}, {"outlet", true}}, {{"name", "lid"}, {"plane", "z_max"}}}},
+      {"effects",
+       {{"contact",
+         {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
+          {"tangential", {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3}}}}},
+        {"analysis", {{{"model", "trajectory"}, {"every", 1e-4}, {"ids", {0, 4, 5, 6, 11}}}}}}}};
 }
 
 TEST(KernelOutlet, RemovesCrossingParticlesAndCountsThem) {

@@ -15,14 +15,15 @@ namespace {
 // One sphere falling freely: no contact, 15000 steps of dt = 2e-5 s, a sample every
 // 0.005 s (every 250 steps), as in configs/verify/settling_bed.json.
 json falling_sphere() {
-  return {{"schema_version", 1},
-          {"domain", {{"lo", {0, 0, -2}}, {"hi", {0.01, 0.01, 0.01}}}},
-          {"time", {{"dt", 2e-5}, {"end", 0.3}}},
-          {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", {{0.005, 0.005, 0.005}}}}}},
-          {"effects",
-           {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}}}},
-            {"analysis", {{{"model", "trajectory"}, {"every", 0.005}, {"ids", {0}}}}}}}};
+  return {
+      {"schema_version", 1},
+      {"domain", {{"lo", {0, 0, -2}}, {"hi", {0.01, 0.01, 0.01}}}},
+      {"time", {{"dt", 2e-5}, {"end", 0.3}}},
+      {"materials", {{"glass", {{"density", 2505}, {"diameter", 3e-3}}}}},
+      {"particles", {{{"material", "glass"}, {"insert", "list"}, {"positions", {{0.005, 0.005, 0.005}}}}}},
+      {"effects",
+       {{"contact", {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}}}},
+        {"analysis", {{{"model", "trajectory"}, {"every", 0.005}, {"ids", {0}}}}}}}};
 }
 
 std::filesystem::path write_scene(const std::string &tag, const json &j) {
@@ -34,7 +35,8 @@ std::filesystem::path write_scene(const std::string &tag, const json &j) {
 }
 
 TEST(KernelSchedule, StepCountAndFreeFall) {
-  const auto r = wbtest::run_scene(write_scene("schedule_scene", falling_sphere()).string(), "schedule_run", {});
+  const auto r =
+      wbtest::run_scene(write_scene("schedule_scene", falling_sphere()).string(), "schedule_run", {});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = wbtest::read_json(r.dir / "summary.json");
   EXPECT_EQ(s.at("steps").get<long long>(), 15000);
@@ -53,7 +55,8 @@ TEST(KernelSchedule, StepCountAndFreeFall) {
 // which drifted by n eps t and once put 8 of 121 samples of settling_bed.json one step
 // late), and a sample is taken on the step nearest its scheduled time.
 TEST(KernelSchedule, SamplesOnTheirGrid) {
-  const auto r = wbtest::run_scene(write_scene("schedule_scene2", falling_sphere()).string(), "schedule_run2", {});
+  const auto r =
+      wbtest::run_scene(write_scene("schedule_scene2", falling_sphere()).string(), "schedule_run2", {});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto tr = wbtest::read_trajectory(r.dir / "trajectory.csv").at(0);
   EXPECT_EQ(tr.size(), 61u) << "t = 0, 0.005, ..., 0.3";

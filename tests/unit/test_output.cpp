@@ -40,8 +40,8 @@ class OutputTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("wetbed_test_output_" + std::to_string(::getpid()) + "_" + info->name());
+    root_ =
+        fs::temp_directory_path() / ("wetbed_test_output_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(root_);
   }
   void TearDown() override { fs::remove_all(root_); }
@@ -183,8 +183,7 @@ TEST_F(OutputTest, AppendedFileIsPublishedAtFlushAndFinalize) {
   EXPECT_EQ(slurp(root_ / "series" / "e.csv"), expected);
   EXPECT_EQ(slurp(root_ / "other.csv"), "h\n");
   EXPECT_EQ(listing(root_), (std::vector<std::string>{"other.csv", "series/e.csv"}));
-  EXPECT_NE(error_of([&] { out.append("other.csv", "late\n"); }).find("finalized"),
-            std::string::npos);
+  EXPECT_NE(error_of([&] { out.append("other.csv", "late\n"); }).find("finalized"), std::string::npos);
   out.finalize();  // idempotent
   EXPECT_EQ(slurp(root_ / "other.csv"), "h\n");
 }

@@ -82,7 +82,8 @@ inline void uniform_spheres(State &s, double r, double rho) {
 }
 
 inline void set_domain(State &s, std::array<double, 3> lo, std::array<double, 3> hi) {
-  for (int d = 0; d < 3; ++d) s.v.domain_lo[d] = lo[static_cast<size_t>(d)], s.v.domain_hi[d] = hi[static_cast<size_t>(d)];
+  for (int d = 0; d < 3; ++d)
+    s.v.domain_lo[d] = lo[static_cast<size_t>(d)], s.v.domain_hi[d] = hi[static_cast<size_t>(d)];
 }
 
 inline std::string system_python() {

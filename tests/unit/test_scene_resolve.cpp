@@ -251,8 +251,8 @@ TEST(SceneResolve, ResolvedNamesTheModels) {
   const json &models = s.resolved["models"];
   ASSERT_EQ(models.size(), 2u) << models.dump();
   EXPECT_EQ(models[0]["path"], "effects.contact.normal");
-  EXPECT_EQ(models[0]["model"], std::string("linear_spring_dashpot@") +
-                                    registry().find("linear_spring_dashpot")->desc->version);
+  EXPECT_EQ(models[0]["model"],
+            std::string("linear_spring_dashpot@") + registry().find("linear_spring_dashpot")->desc->version);
   EXPECT_EQ(models[0]["library"], registry().find("linear_spring_dashpot")->library_path);
   EXPECT_NE(models[0]["library"].get<std::string>().find("libwetbed_contact"), std::string::npos);
   EXPECT_EQ(models[1]["path"], "effects.contact.tangential");
@@ -305,13 +305,13 @@ TEST(SceneResolve, AnalysisScheduleDefaults) {
 TEST(SceneOverrides, NestedPathsAndIndices) {
   json j = base_scene();
   std::vector<Issue> issues;
-  apply_overrides(j,
-                  {"time.end=0.5", "particles[0].count=7", "particles.2.count=3",
-                   "particles[1].positions[0][2]=0.07", "neighbour.skin=1e-4",
-                   "particles[0].material=small", "description=a b=c",
-                   R"(effects.contact.normal={"model": "linear_spring_dashpot", "k": 5, "restitution": 0.5})",
-                   "gravity=[0,0,-1]", "walls.0=x"},
-                  issues);
+  apply_overrides(
+      j,
+      {"time.end=0.5", "particles[0].count=7", "particles.2.count=3", "particles[1].positions[0][2]=0.07",
+       "neighbour.skin=1e-4", "particles[0].material=small", "description=a b=c",
+       R"(effects.contact.normal={"model": "linear_spring_dashpot", "k": 5, "restitution": 0.5})",
+       "gravity=[0,0,-1]", "walls.0=x"},
+      issues);
   // the last one: walls is the string "box", not an object
   ASSERT_EQ(issues.size(), 1u) << dump(issues);
   EXPECT_EQ(issues[0].path, "walls.0");
@@ -320,9 +320,9 @@ TEST(SceneOverrides, NestedPathsAndIndices) {
   EXPECT_EQ(j["particles"][0]["count"], 7);
   EXPECT_EQ(j["particles"][2]["count"], 3);
   EXPECT_EQ(j["particles"][1]["positions"][0][2], 0.07);
-  EXPECT_EQ(j["neighbour"]["skin"], 1e-4);        // created
+  EXPECT_EQ(j["neighbour"]["skin"], 1e-4);            // created
   EXPECT_EQ(j["particles"][0]["material"], "small");  // not JSON: a string
-  EXPECT_EQ(j["description"], "a b=c");           // split at the first '='
+  EXPECT_EQ(j["description"], "a b=c");               // split at the first '='
   EXPECT_EQ(j["effects"]["contact"]["normal"]["k"], 5);
   EXPECT_EQ(j["gravity"], json::array({0, 0, -1}));
   const Scene s = resolve_ok(j);
@@ -356,7 +356,8 @@ TEST(SceneOverrides, BadPathsAreIssues) {
                   issues);
   ASSERT_EQ(issues.size(), 7u) << dump(issues);
   EXPECT_EQ(issues[0].path, "particles[4]");
-  EXPECT_TRUE(issues[0].message.find("past the end of particles (3 elements; index 3 appends)") != std::string::npos)
+  EXPECT_TRUE(issues[0].message.find("past the end of particles (3 elements; index 3 appends)") !=
+              std::string::npos)
       << issues[0].str();
   EXPECT_EQ(issues[1].path, "time.dt.x");
   EXPECT_TRUE(issues[1].message.find("time.dt: it is a number, not an object") != std::string::npos)
@@ -403,7 +404,8 @@ TEST(SceneOverrides, IndexTooLargeForSizeTIsAnIssue) {
   const json original = base_scene();
   json j = original;
   std::vector<Issue> issues;
-  apply_overrides(j, {"particles[99999999999999999999999].count=1", "particles.18446744073709551616=1"}, issues);
+  apply_overrides(j, {"particles[99999999999999999999999].count=1", "particles.18446744073709551616=1"},
+                  issues);
   ASSERT_EQ(issues.size(), 2u) << dump(issues);
   EXPECT_EQ(issues[0].path, "particles[99999999999999999999999]");
   for (const Issue &i : issues)
@@ -475,7 +477,8 @@ TEST(SceneFiles, MalformedJsonGivesLineAndColumn) {
     FAIL() << "expected InputError";
   } catch (const InputError &e) {
     const std::string what = e.what();
-    EXPECT_EQ(what.rfind(f.string() + ":2:19: the number 1e400 is larger than a double holds", 0), 0u) << what;
+    EXPECT_EQ(what.rfind(f.string() + ":2:19: the number 1e400 is larger than a double holds", 0), 0u)
+        << what;
   }
   try {
     read_json_file((dir / "missing.json").string());

@@ -59,9 +59,7 @@ Issue issue_at(const std::vector<Issue> &issues, const std::string &path) {
   return {};
 }
 
-bool contains(const std::string &s, const std::string &part) {
-  return s.find(part) != std::string::npos;
-}
+bool contains(const std::string &s, const std::string &part) { return s.find(part) != std::string::npos; }
 
 }  // namespace
 
@@ -231,8 +229,8 @@ TEST(SceneValidation, UnknownInsertMode) {
   const Issue i = issue_at(issues_of(s), "particles[0].insert");
   EXPECT_TRUE(contains(i.message, "did you mean 'random_pack'?")) << i.str();
   s["particles"][0].erase("insert");
-  EXPECT_TRUE(contains(issue_at(issues_of(s), "particles[0].insert").message,
-                       "missing required key 'insert'"));
+  EXPECT_TRUE(
+      contains(issue_at(issues_of(s), "particles[0].insert").message, "missing required key 'insert'"));
 }
 
 TEST(SceneValidation, ListLengthsMustMatch) {
@@ -275,8 +273,7 @@ TEST(SceneValidation, HiMustExceedLo) {
   json s = base_scene();
   s["domain"]["hi"] = json::array({0.1, 0, 0.2});
   Issue i = issue_at(issues_of(s), "domain.hi");
-  EXPECT_TRUE(contains(i.message, "hi must exceed lo in every component; y: hi 0 <= lo 0"))
-      << i.str();
+  EXPECT_TRUE(contains(i.message, "hi must exceed lo in every component; y: hi 0 <= lo 0")) << i.str();
   s = base_scene();
   s["body_forces"] = json::parse(R"([{"region": {"lo": [0, 0, 0.1], "hi": [0.1, 0.1, 0.05]},
                                       "acceleration": [0, 0, 20]}])");
@@ -297,8 +294,8 @@ TEST(SceneValidation, Walls) {
       {"plane": "y_min", "friction": -0.1, "outlet": 1}
   ])");
   const auto issues = issues_of(s);
-  EXPECT_TRUE(contains(issue_at(issues, "walls[1].name").message,
-                       "duplicate wall name 'floor' (also walls[0])"));
+  EXPECT_TRUE(
+      contains(issue_at(issues, "walls[1].name").message, "duplicate wall name 'floor' (also walls[0])"));
   EXPECT_TRUE(contains(issue_at(issues, "walls[2].plane").message, "did you mean 'x_min'?"));
   EXPECT_EQ(issue_at(issues, "walls[3].normal").message, "must be non-zero");
   EXPECT_TRUE(contains(issue_at(issues, "walls[4]").message, "not both"));
@@ -364,8 +361,8 @@ TEST(SceneValidation, LatticeSpacingAndJitter) {
 TEST(SceneValidation, NormalContactRequiredWhenParticlesExist) {
   json s = base_scene();
   s["effects"] = json::object();
-  EXPECT_TRUE(contains(issue_at(issues_of(s), "effects.contact.normal").message,
-                       "a normal contact law is required"));
+  EXPECT_TRUE(
+      contains(issue_at(issues_of(s), "effects.contact.normal").message, "a normal contact law is required"));
   // nothing to collide: no contact law needed
   s["particles"] = json::array();
   EXPECT_TRUE(issues_of(s).empty()) << dump(issues_of(s));
@@ -417,8 +414,7 @@ TEST(SceneValidation, NotAnObject) {
 
 TEST(SceneErrors, IssueText) {
   EXPECT_EQ((Issue{"time.dt", "-1", "must be > 0"}.str()), "time.dt: must be > 0 (got -1)");
-  EXPECT_EQ((Issue{"time.dt", "", "missing required key 'dt'"}.str()),
-            "time.dt: missing required key 'dt'");
+  EXPECT_EQ((Issue{"time.dt", "", "missing required key 'dt'"}.str()), "time.dt: missing required key 'dt'");
   EXPECT_EQ((Issue{"", "", "scene.json:3:7: syntax error"}.str()), "scene.json:3:7: syntax error");
   InputError one("scene.json: cannot open");
   EXPECT_STREQ(one.what(), "scene.json: cannot open");
@@ -457,26 +453,29 @@ TEST(ModelParams, DefaultsFilledAndHostKeysSkipped) {
   const json out = validate_model_params(test_desc(), {{"model", "test_law"}, {"k", 100}},
                                          "effects.contact.normal", issues, {"model"});
   EXPECT_TRUE(issues.empty()) << dump(issues);
-  const json want = {{"k", 100},        {"e", 0.5},
-                     {"n", 2},          {"on", true},
-                     {"mode", "fast"},  {"weights", {0.5, 0.5}},
-                     {"ids", json::array()}, {"limit", nullptr}};
+  const json want = {{"k", 100},
+                     {"e", 0.5},
+                     {"n", 2},
+                     {"on", true},
+                     {"mode", "fast"},
+                     {"weights", {0.5, 0.5}},
+                     {"ids", json::array()},
+                     {"limit", nullptr}};
   EXPECT_EQ(out, want) << out.dump();
 }
 
 TEST(ModelParams, TypesRangesAndChoices) {
   std::vector<Issue> issues;
-  const json given = {{"k", 0},          {"e", 1.0},           {"n", 2.5},
-                      {"on", 1},         {"mode", "exakt"},    {"weights", {0.2, 1.5}},
-                      {"ids", {1, 2.5}}, {"label", 3},         {"stiffnes", 1}};
+  const json given = {{"k", 0},          {"e", 1.0},        {"n", 2.5},
+                      {"on", 1},         {"mode", "exakt"}, {"weights", {0.2, 1.5}},
+                      {"ids", {1, 2.5}}, {"label", 3},      {"stiffnes", 1}};
   validate_model_params(test_desc(), given, "p", issues);
-  EXPECT_EQ(issue_at(issues, "p.k").message, "must be > 0 N/m");  // exclusive minimum
+  EXPECT_EQ(issue_at(issues, "p.k").message, "must be > 0 N/m");    // exclusive minimum
   EXPECT_EQ(issue_at(issues, "p.e").message, "must be in [0, 1)");  // exclusive maximum
   EXPECT_TRUE(contains(issue_at(issues, "p.n").message, "expected an integer"));
   EXPECT_TRUE(contains(issue_at(issues, "p.on").message, "expected true or false"));
   const Issue m = issue_at(issues, "p.mode");
-  EXPECT_TRUE(contains(m.message, "must be one of fast, exact, adaptive; did you mean 'exact'?"))
-      << m.str();
+  EXPECT_TRUE(contains(m.message, "must be one of fast, exact, adaptive; did you mean 'exact'?")) << m.str();
   EXPECT_EQ(issue_at(issues, "p.weights[1]").message, "must be in [0, 1]");
   EXPECT_TRUE(contains(issue_at(issues, "p.ids[1]").message, "expected an integer"));
   EXPECT_TRUE(contains(issue_at(issues, "p.label").message, "expected a string"));
@@ -488,8 +487,7 @@ TEST(ModelParams, TypesRangesAndChoices) {
 TEST(ModelParams, BoundsInclusiveAndIntegralFloats) {
   std::vector<Issue> issues;
   const json out = validate_model_params(
-      test_desc(), {{"k", 1e-9}, {"e", 0.0}, {"n", 10.0}, {"ids", {0, 100}}, {"label", "x"}},
-      "p", issues);
+      test_desc(), {{"k", 1e-9}, {"e", 0.0}, {"n", 10.0}, {"ids", {0, 100}}, {"label", "x"}}, "p", issues);
   EXPECT_TRUE(issues.empty()) << dump(issues);
   EXPECT_TRUE(out["n"].is_number_integer());  // 10.0 is accepted as the integer 10
   EXPECT_EQ(out["n"], 10);
@@ -501,7 +499,8 @@ TEST(ModelParams, RequiredMissingAndNotAnObject) {
   validate_model_params(test_desc(), json::object(), "p", issues);
   ASSERT_EQ(issues.size(), 1u) << dump(issues);
   EXPECT_EQ(issues[0].path, "p.k");
-  EXPECT_TRUE(contains(issues[0].message, "missing required parameter 'k' (N/m) of model 'test_law': stiffness"))
+  EXPECT_TRUE(
+      contains(issues[0].message, "missing required parameter 'k' (N/m) of model 'test_law': stiffness"))
       << issues[0].str();
   issues.clear();
   validate_model_params(test_desc(), json::array(), "p", issues);

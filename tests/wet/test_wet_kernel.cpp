@@ -21,8 +21,8 @@ wetbed::RunOptions threads(int n) {
 // Two particles on the x axis at z = 1 cm, surfaces `gap` apart, velocities +-v.
 json pair_scene(double gap, double v, double density = wbwet::kRho) {
   const double h = 0.5 * (kD + gap);
-  json s = wbwet::list_scene(json::array({{-h, 0, 0.01}, {h, 0, 0.01}}),
-                             json::array({{v, 0, 0}, {-v, 0, 0}}));
+  json s =
+      wbwet::list_scene(json::array({{-h, 0, 0.01}, {h, 0, 0.01}}), json::array({{v, 0, 0}, {-v, 0, 0}}));
   s["materials"]["glass"]["density"] = density;
   s["effects"]["cohesion"] = wbwet::cohesion(0.01);
   return s;
@@ -43,7 +43,8 @@ TEST(WetKernel, BridgeFormsOnlyAfterTouchPersistsAndRupturesAtTheModelDistance) 
     const double gap_before = wbwet::pair_gap(p, a, b);
     const double vb = sim.bridge_volume(a, b);
     if (!touched) {
-      EXPECT_EQ(vb, 0.0) << "a bridge before the surfaces touched (step " << s << ", gap " << gap_before << ")";
+      EXPECT_EQ(vb, 0.0) << "a bridge before the surfaces touched (step " << s << ", gap " << gap_before
+                         << ")";
     }
     sim.step();
     const std::uint32_t a2 = wbwet::index_of(p, 0), b2 = wbwet::index_of(p, 1);
@@ -117,7 +118,8 @@ TEST(WetKernel, SplitRulesR3WeightedAndFixed) {
   const double d1 = 3e-3, d2 = 2e-3, gap = -1e-7;
   const double x2 = 0.5 * (d1 + d2) + gap;
   auto scene = [&](json extra) {
-    json s = wbwet::list_scene(json::array({{0, 0, 0.01}, {x2, 0, 0.01}}), json::array({{0, 0, 0}, {0, 0, 0}}));
+    json s =
+        wbwet::list_scene(json::array({{0, 0, 0.01}, {x2, 0, 0.01}}), json::array({{0, 0, 0}, {0, 0, 0}}));
     s["particles"][0]["diameters"] = {d1, d2};
     s["effects"]["cohesion"] = wbwet::cohesion(0.01, 0, extra);
     return s;
@@ -163,8 +165,12 @@ json pile_scene(double end = 0.12) {
           {"domain", {{"lo", {0, 0, 0}}, {"hi", {0.02, 0.02, 0.04}}}},
           {"time", {{"dt", 2e-5}, {"end", end}}},
           {"materials", {{"glass", {{"density", 2505}, {"diameter", kD}}}}},
-          {"particles", {{{"material", "glass"}, {"insert", "random_pack"}, {"count", 250}, {"seed", 3},
-                          {"velocity", {0.1, -0.2, -0.3}}}}},
+          {"particles",
+           {{{"material", "glass"},
+             {"insert", "random_pack"},
+             {"count", 250},
+             {"seed", 3},
+             {"velocity", {0.1, -0.2, -0.3}}}}},
           {"walls", "box"},
           {"neighbour", {{"sort_every", 200}}},
           {"effects",
@@ -282,7 +288,7 @@ std::string issues_of(const json &s) {
 
 TEST(WetKernel, LiquidKeysValidatedWithPathValueAndAllowed) {
   json s = pair_scene(1e-4, 0);
-  s["effects"]["cohesion"]["liquid"] = {{"fraction", -1}, {"split", "equl"}, {"reading", "vr3"},
+  s["effects"]["cohesion"]["liquid"] = {{"fraction", -1},        {"split", "equl"},    {"reading", "vr3"},
                                         {"bridge_volume", 1e-9}, {"sets", {0.1, 0.2}}, {"shares", 1}};
   const std::string m = issues_of(s);
   EXPECT_NE(m.find("effects.cohesion.liquid.fraction"), std::string::npos) << m;

@@ -86,7 +86,8 @@ TEST(WetScenes, PileWritesLiquidBudgetAndForceRatio) {
   const double initial = l.at("initial").get<double>();
   EXPECT_NEAR(initial, 250 * wbwet::film(0.01), 1e-12 * initial);
   EXPECT_LT(l.at("relative_conservation_error").get<double>(), 1e-13);
-  EXPECT_GT(l.at("bridges_particle_particle").get<int>(), 250) << "a settled wet pile has ~3 bridges per particle";
+  EXPECT_GT(l.at("bridges_particle_particle").get<int>(), 250)
+      << "a settled wet pile has ~3 bridges per particle";
   EXPECT_GT(l.at("bridges_particle_wall").get<int>(), 10);
   EXPECT_GT(l.at("bridges").get<double>(), 0.0);
   // the resolved scene records the liquid with its defaults
@@ -101,10 +102,14 @@ TEST(WetScenes, PileWritesLiquidBudgetAndForceRatio) {
   for (double e : b.column("conservation_error [1]")) EXPECT_LT(e, 1e-13);
   const auto nb = b.column("bridges [1]");
   EXPECT_EQ(nb.front(), 0.0) << "no bridge before any touch";
-  EXPECT_EQ(nb.back(), l.at("bridges_particle_particle").get<double>() + l.at("bridges_particle_wall").get<double>());
+  EXPECT_EQ(nb.back(),
+            l.at("bridges_particle_particle").get<double>() + l.at("bridges_particle_wall").get<double>());
   const auto coord = b.column("coordination [1]");
-  EXPECT_NEAR(coord.back(), (2 * l.at("bridges_particle_particle").get<double>() +
-                             l.at("bridges_particle_wall").get<double>()) / 250.0, 1e-12);
+  EXPECT_NEAR(
+      coord.back(),
+      (2 * l.at("bridges_particle_particle").get<double>() + l.at("bridges_particle_wall").get<double>()) /
+          250.0,
+      1e-12);
 
   const auto fr = wbtest::read_csv(r.dir / "force_ratio_profile.csv");
   ASSERT_EQ(fr.rows.size(), 13u);

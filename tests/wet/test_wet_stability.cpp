@@ -66,7 +66,8 @@ TEST_P(WetOverlap, BridgeInDeepOverlapStaysFinite) {
   EXPECT_LT(emax, e0 + 0.5 * k * delta * delta + 2e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Laws, WetOverlap, ::testing::Values("test_bridge", "rabinovich", "willett_regression"));
+INSTANTIATE_TEST_SUITE_P(Laws, WetOverlap,
+                         ::testing::Values("test_bridge", "rabinovich", "willett_regression"));
 
 json wet_pile(double viscosity, double end, const std::string &model) {
   return {{"schema_version", 1},
@@ -101,7 +102,8 @@ void settle(double viscosity, const std::string &model) {
     sim.step();
     if (sim.steps() % 100 == 0) {
       ASSERT_TRUE(all_finite(sim.particles())) << "step " << sim.steps();
-      const double bound = static_cast<double>(sim.bridges_formed()) * f_max * sim.neighbours().settings().range;
+      const double bound =
+          static_cast<double>(sim.bridges_formed()) * f_max * sim.neighbours().settings().range;
       peak_excess = std::max(peak_excess, mechanical_energy(sim.particles()) - e0 - bound);
       ASSERT_LT(wbwet::conservation_error(sim), 1e-13);
     }

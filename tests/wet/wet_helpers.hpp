@@ -41,25 +41,29 @@ inline json cohesion(double fraction, double viscosity = 0, json liquid_extra = 
                      const std::string &model = "test_bridge") {
   json liquid = {{"fraction", fraction}};
   for (auto it = liquid_extra.begin(); it != liquid_extra.end(); ++it) liquid[it.key()] = it.value();
-  return {{"model", model}, {"surface_tension", 0.0721}, {"contact_angle_deg", 30},
-          {"viscosity", viscosity}, {"liquid", liquid}};
+  return {{"model", model},
+          {"surface_tension", 0.0721},
+          {"contact_angle_deg", 30},
+          {"viscosity", viscosity},
+          {"liquid", liquid}};
 }
 
 // Particles from a list, no gravity by default, a box of 2 cm, linear spring-dashpot.
-inline json list_scene(const json &positions, const json &velocities, double dt = 1e-6,
-                       double end = 1e-3, json gravity = {0, 0, 0}) {
-  return {{"schema_version", 1},
-          {"domain", {{"lo", {-0.01, -0.01, 0}}, {"hi", {0.01, 0.01, 0.02}}}},
-          {"time", {{"dt", dt}, {"end", end}}},
-          {"gravity", gravity},
-          {"materials", {{"glass", {{"density", kRho}, {"diameter", kD}}}}},
-          {"particles",
-           {{{"material", "glass"}, {"insert", "list"}, {"positions", positions}, {"velocities", velocities}}}},
-          {"walls", "box"},
-          {"effects",
-           {{"contact",
-             {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
-              {"tangential", {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3}}}}}}}};
+inline json list_scene(const json &positions, const json &velocities, double dt = 1e-6, double end = 1e-3,
+                       json gravity = {0, 0, 0}) {
+  return {
+      {"schema_version", 1},
+      {"domain", {{"lo", {-0.01, -0.01, 0}}, {"hi", {0.01, 0.01, 0.02}}}},
+      {"time", {{"dt", dt}, {"end", end}}},
+      {"gravity", gravity},
+      {"materials", {{"glass", {{"density", kRho}, {"diameter", kD}}}}},
+      {"particles",
+       {{{"material", "glass"}, {"insert", "list"}, {"positions", positions}, {"velocities", velocities}}}},
+      {"walls", "box"},
+      {"effects",
+       {{"contact",
+         {{"normal", {{"model", "linear_spring_dashpot"}, {"k", 1000}, {"restitution", 0.9}}},
+          {"tangential", {{"model", "coulomb_history"}, {"k", 286}, {"friction", 0.3}}}}}}}};
 }
 
 // Index of the particle with this id (re-sorting moves them).

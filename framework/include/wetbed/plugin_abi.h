@@ -86,9 +86,9 @@ extern "C" {
 #endif
 
 /* hard fields first, separated by ';' — the host compares the part before "|" exactly */
-#define WB_BUILD_FINGERPRINT                                                              \
-  "arch=" WB_FP_ARCH ";ptr=" WB_STR_(__SIZEOF_POINTER__) ";endian=" WB_FP_ENDIAN          \
-  ";double=" WB_STR_(__SIZEOF_DOUBLE__) "|compiler=" WB_FP_COMPILER ";" WB_FP_CXXABI
+#define WB_BUILD_FINGERPRINT                                                                         \
+  "arch=" WB_FP_ARCH ";ptr=" WB_STR_(__SIZEOF_POINTER__) ";endian=" WB_FP_ENDIAN ";double=" WB_STR_( \
+      __SIZEOF_DOUBLE__) "|compiler=" WB_FP_COMPILER ";" WB_FP_CXXABI
 
 typedef struct wb_abi_stamp {
   uint32_t abi_major;
@@ -109,12 +109,10 @@ typedef struct wb_host {
   void (*log)(void *ctx, int level, const char *message);
   /* write a whole file atomically (temp + rename) below the run's output folder;
    * returns 0 on success, otherwise fills err. relpath may contain sub-folders. */
-  int (*write_file)(void *ctx, const char *relpath, const void *data, size_t size,
-                    wb_error *err);
+  int (*write_file)(void *ctx, const char *relpath, const void *data, size_t size, wb_error *err);
   /* append to a file below the output folder that is published atomically when the run
    * ends (CSV time series written as they grow). Returns 0 on success. */
-  int (*append_file)(void *ctx, const char *relpath, const void *data, size_t size,
-                     wb_error *err);
+  int (*append_file)(void *ctx, const char *relpath, const void *data, size_t size, wb_error *err);
   /* the run's output folder (absolute), or "" for evaluation without a run */
   const char *output_dir;
 } wb_host;
@@ -127,8 +125,8 @@ typedef enum wb_stage {
   WB_STAGE_COHESION = 2,
   WB_STAGE_CONTACT_TANGENTIAL = 3,
   WB_STAGE_ROLLING = 4,
-  WB_STAGE_DRAG = 10,     /* per-particle stage: compute_particles on wb_particle_batch */
-  WB_STAGE_ANALYSIS = 20  /* diagnostics and writers */
+  WB_STAGE_DRAG = 10,    /* per-particle stage: compute_particles on wb_particle_batch */
+  WB_STAGE_ANALYSIS = 20 /* diagnostics and writers */
 } wb_stage;
 
 /* Optional per-pair inputs a model may declare in `fields_read`. The host computes a
@@ -151,16 +149,16 @@ typedef enum wb_param_type {
   WB_PARAM_NUMBER = 0,
   WB_PARAM_INTEGER = 1,
   WB_PARAM_BOOL = 2,
-  WB_PARAM_STRING = 3,       /* `choices` lists the allowed values, '|' separated, or NULL */
-  WB_PARAM_NUMBER_LIST = 4,  /* array of numbers, each within [min, max]              */
+  WB_PARAM_STRING = 3,      /* `choices` lists the allowed values, '|' separated, or NULL */
+  WB_PARAM_NUMBER_LIST = 4, /* array of numbers, each within [min, max]              */
   WB_PARAM_INTEGER_LIST = 5
 } wb_param_type;
 
 typedef struct wb_param {
   const char *name;
   wb_param_type type;
-  const char *unit;         /* SI unit ("N/m", "1", "deg", "s"); "" if dimensionless text */
-  double min, max;          /* inclusive bounds unless *_exclusive; use +-HUGE_VAL for none */
+  const char *unit; /* SI unit ("N/m", "1", "deg", "s"); "" if dimensionless text */
+  double min, max;  /* inclusive bounds unless *_exclusive; use +-HUGE_VAL for none */
   int min_exclusive, max_exclusive;
   int required;             /* 1: no default, the scene must give it                       */
   const char *default_json; /* JSON text of the default, or NULL when required            */
@@ -198,7 +196,7 @@ typedef struct wb_knob {
  * pair holding a bridge keeps them until the bridge ruptures).                         */
 typedef struct wb_pair_batch {
   size_t n;
-  int is_wall;  /* 1: j indexes walls, not particles                                     */
+  int is_wall; /* 1: j indexes walls, not particles                                     */
   /* the DEM time step time.dt (s), in the run's pair pass and for shadow cohesion laws;
    * 0 from `wetbed eval cohesion`, where a law's step-dependent update must reduce to its
    * closed form                                                                         */
@@ -208,8 +206,8 @@ typedef struct wb_pair_batch {
   const double *nx, *ny, *nz;
   const double *vn;
   const double *vtx, *vty, *vtz;
-  const double *wrx, *wry, *wrz;   /* NULL unless WB_FIELD_ROLLING_VELOCITY              */
-  const double *rad_i, *rad_j;     /* radii; rad_j is 0 for a wall                        */
+  const double *wrx, *wry, *wrz; /* NULL unless WB_FIELD_ROLLING_VELOCITY              */
+  const double *rad_i, *rad_j;   /* radii; rad_j is 0 for a wall                        */
   const double *r_eff, *m_eff;
   const double *liquid_i, *liquid_j; /* NULL unless WB_FIELD_LIQUID                      */
   /* wall batches: per-wall friction override indexed by j (NaN = model's wall value);
@@ -249,12 +247,12 @@ typedef struct wb_particle_batch {
    * particle outside the time loop                                                      */
   double dt;
   double gas_density, gas_viscosity; /* kg/m^3, Pa s                                  */
-  const uint32_t *index;            /* particle indices                               */
-  const double *diameter;           /* (m)                                            */
-  const double *eps;                /* gas fraction at the particle, after the guards */
-  const double *slip;               /* W (m/s)                                         */
-  const double *re;                 /* rho_g eps d W / mu                              */
-  double *f_hat;                    /* out                                             */
+  const uint32_t *index;             /* particle indices                               */
+  const double *diameter;            /* (m)                                            */
+  const double *eps;                 /* gas fraction at the particle, after the guards */
+  const double *slip;                /* W (m/s)                                         */
+  const double *re;                  /* rho_g eps d W / mu                              */
+  double *f_hat;                     /* out                                             */
 } wb_particle_batch;
 
 /* ---- read-only state view for analysis stages ----------------------------------------- */
@@ -266,10 +264,10 @@ typedef struct wb_wall_view {
 } wb_wall_view;
 
 typedef struct wb_stage_timing {
-  const char *name;  /* "neighbour", "contact.normal", "integrate", "analysis.vtk", ...  */
-  uint64_t calls;    /* compute calls (batches)                                           */
-  uint64_t items;    /* pairs or particles processed                                     */
-  double seconds;    /* wall time spent                                                   */
+  const char *name; /* "neighbour", "contact.normal", "integrate", "analysis.vtk", ...  */
+  uint64_t calls;   /* compute calls (batches)                                           */
+  uint64_t items;   /* pairs or particles processed                                     */
+  double seconds;   /* wall time spent                                                   */
 } wb_stage_timing;
 
 typedef struct wb_state_view {
@@ -280,9 +278,9 @@ typedef struct wb_state_view {
   const double *x, *y, *z;
   const double *vx, *vy, *vz;
   const double *wx, *wy, *wz;
-  const double *fx, *fy, *fz;   /* total force of the last evaluation                     */
+  const double *fx, *fy, *fz; /* total force of the last evaluation                     */
   const double *radius, *mass, *inertia;
-  const int32_t *set;           /* index of the particle set each particle came from     */
+  const int32_t *set; /* index of the particle set each particle came from     */
   double gravity[3];
   double domain_lo[3], domain_hi[3];
   size_t n_walls;
@@ -292,22 +290,22 @@ typedef struct wb_state_view {
   const uint32_t *pair_i, *pair_j; /* pair_j is a wall index where pair_is_wall[k] = 1 */
   const uint8_t *pair_is_wall;
   const double *pair_gap, *pair_fn;
-  double elastic_energy;  /* sum of e_elastic over active pairs (0 if no model reports it) */
-  double work_external;   /* cumulative work of body forces other than gravity (J)        */
-  uint64_t removed;       /* particles removed through outlets so far                     */
+  double elastic_energy; /* sum of e_elastic over active pairs (0 if no model reports it) */
+  double work_external;  /* cumulative work of body forces other than gravity (J)        */
+  uint64_t removed;      /* particles removed through outlets so far                     */
   size_t n_timings;
   const wb_stage_timing *timings;
-  double wall_seconds;    /* since the run started                                        */
-  int final_call;         /* 1 on the last call, when the run ends                        */
+  double wall_seconds; /* since the run started                                        */
+  int final_call;      /* 1 on the last call, when the run ends                        */
 
   /* ---- 2.0: liquid (all NULL/0 in a dry scene) ---------------------------------------- */
-  const double *liquid;         /* per particle: free film volume (m^3)                   */
-  const double *pair_bridge_volume; /* per active pair of the list above; 0: no bridge     */
-  const double *pair_fn_cohesion;   /* per active pair: the cohesion stage's part of fn    */
-  size_t n_bridges;             /* particle-particle and particle-wall bridges           */
+  const double *liquid;                      /* per particle: free film volume (m^3)                   */
+  const double *pair_bridge_volume;          /* per active pair of the list above; 0: no bridge     */
+  const double *pair_fn_cohesion;            /* per active pair: the cohesion stage's part of fn    */
+  size_t n_bridges;                          /* particle-particle and particle-wall bridges           */
   double liquid_in_films, liquid_in_bridges; /* m^3 in the domain                        */
-  double liquid_removed;        /* m^3 carried out through outlets so far                 */
-  double liquid_initial;        /* m^3 at the start                                       */
+  double liquid_removed;                     /* m^3 carried out through outlets so far                 */
+  double liquid_initial;                     /* m^3 at the start                                       */
 
   /* ---- 2.0: gas phase (has_gas = 0 and all NULL without a fluid) ----------------------
    * Cell-centred fields on nx*ny*nz cells, index c = ix + nx*(iy + ny*iz), cell (ix,iy,iz)
@@ -334,9 +332,9 @@ typedef struct wb_state_view {
 /* ---- model and plugin descriptors -------------------------------------------------- */
 typedef struct wb_model_desc {
   wb_stage stage;
-  const char *name;     /* unique across all plugins, e.g. "linear_spring_dashpot"        */
-  const char *version;  /* semantic version of the model, written into resolved.json     */
-  const char *doc;      /* formula as implemented and its source                          */
+  const char *name;    /* unique across all plugins, e.g. "linear_spring_dashpot"        */
+  const char *version; /* semantic version of the model, written into resolved.json     */
+  const char *doc;     /* formula as implemented and its source                          */
   const wb_param *params;
   size_t n_params;
   uint32_t fields_read; /* wb_field_bits                                                  */
@@ -363,8 +361,7 @@ typedef struct wb_model_desc {
    * and once more at the end with view->final_call = 1. `observables_json` may be set to
    * a JSON object text (owned by the plugin, valid until the next call) that the host
    * merges into summary.json "observables" under the model's name.                     */
-  int (*analyze)(void *self, const wb_state_view *view, const char **observables_json,
-                 wb_error *err);
+  int (*analyze)(void *self, const wb_state_view *view, const char **observables_json, wb_error *err);
 
   /* ---- 2.0 ---------------------------------------------------------------------------- */
   /* drag stage: fills batch->f_hat for every particle of the batch                      */
@@ -383,7 +380,7 @@ typedef struct wb_model_desc {
 
 typedef struct wb_plugin_desc {
   uint32_t abi_major, abi_minor;
-  const char *library;  /* family name, e.g. "contact"                                    */
+  const char *library; /* family name, e.g. "contact"                                    */
   const wb_model_desc *models;
   size_t n_models;
   size_t model_desc_size; /* sizeof(wb_model_desc) as the plugin was built: the stride  */

@@ -82,39 +82,40 @@ class Params {
 
 // ---- parameter table entries -------------------------------------------------------
 // def_json == nullptr means "required".
-constexpr wb_param number(const char *name, const char *unit, double min, double max,
-                          const char *def_json, const char *doc, bool min_exclusive = false,
-                          bool max_exclusive = false) {
-  return wb_param{name, WB_PARAM_NUMBER, unit, min, max, min_exclusive ? 1 : 0,
-                  max_exclusive ? 1 : 0, def_json ? 0 : 1, def_json, nullptr, doc};
-}
-constexpr wb_param integer(const char *name, const char *unit, double min, double max,
-                           const char *def_json, const char *doc) {
-  return wb_param{name, WB_PARAM_INTEGER, unit, min, max, 0, 0, def_json ? 0 : 1,
-                  def_json, nullptr, doc};
-}
-constexpr wb_param flag(const char *name, const char *def_json, const char *doc) {
-  return wb_param{name, WB_PARAM_BOOL, "", 0, 1, 0, 0, def_json ? 0 : 1, def_json, nullptr,
+constexpr wb_param number(const char *name, const char *unit, double min, double max, const char *def_json,
+                          const char *doc, bool min_exclusive = false, bool max_exclusive = false) {
+  return wb_param{name,
+                  WB_PARAM_NUMBER,
+                  unit,
+                  min,
+                  max,
+                  min_exclusive ? 1 : 0,
+                  max_exclusive ? 1 : 0,
+                  def_json ? 0 : 1,
+                  def_json,
+                  nullptr,
                   doc};
 }
-constexpr wb_param choice(const char *name, const char *choices, const char *def_json,
-                          const char *doc) {
-  return wb_param{name, WB_PARAM_STRING, "", 0, 0, 0, 0, def_json ? 0 : 1, def_json,
-                  choices, doc};
+constexpr wb_param integer(const char *name, const char *unit, double min, double max, const char *def_json,
+                           const char *doc) {
+  return wb_param{name, WB_PARAM_INTEGER, unit, min, max, 0, 0, def_json ? 0 : 1, def_json, nullptr, doc};
+}
+constexpr wb_param flag(const char *name, const char *def_json, const char *doc) {
+  return wb_param{name, WB_PARAM_BOOL, "", 0, 1, 0, 0, def_json ? 0 : 1, def_json, nullptr, doc};
+}
+constexpr wb_param choice(const char *name, const char *choices, const char *def_json, const char *doc) {
+  return wb_param{name, WB_PARAM_STRING, "", 0, 0, 0, 0, def_json ? 0 : 1, def_json, choices, doc};
 }
 constexpr wb_param text(const char *name, const char *def_json, const char *doc) {
-  return wb_param{name, WB_PARAM_STRING, "", 0, 0, 0, 0, def_json ? 0 : 1, def_json,
-                  nullptr, doc};
+  return wb_param{name, WB_PARAM_STRING, "", 0, 0, 0, 0, def_json ? 0 : 1, def_json, nullptr, doc};
 }
 constexpr wb_param number_list(const char *name, const char *unit, double min, double max,
                                const char *def_json, const char *doc) {
-  return wb_param{name, WB_PARAM_NUMBER_LIST, unit, min, max, 0, 0, def_json ? 0 : 1,
-                  def_json, nullptr, doc};
+  return wb_param{name, WB_PARAM_NUMBER_LIST, unit, min, max, 0, 0, def_json ? 0 : 1, def_json, nullptr, doc};
 }
-constexpr wb_param integer_list(const char *name, double min, double max,
-                                const char *def_json, const char *doc) {
-  return wb_param{name, WB_PARAM_INTEGER_LIST, "1", min, max, 0, 0, def_json ? 0 : 1,
-                  def_json, nullptr, doc};
+constexpr wb_param integer_list(const char *name, double min, double max, const char *def_json,
+                                const char *doc) {
+  return wb_param{name, WB_PARAM_INTEGER_LIST, "1", min, max, 0, 0, def_json ? 0 : 1, def_json, nullptr, doc};
 }
 
 // ---- host services ------------------------------------------------------------------
@@ -127,14 +128,12 @@ class Host {
   void write_file(const std::string &rel, const std::string &data) const {
     wb_error e{};
     if (!h_ || !h_->write_file) throw Failure("host offers no file output");
-    if (h_->write_file(h_->ctx, rel.c_str(), data.data(), data.size(), &e) != 0)
-      throw Failure(e.message);
+    if (h_->write_file(h_->ctx, rel.c_str(), data.data(), data.size(), &e) != 0) throw Failure(e.message);
   }
   void append_file(const std::string &rel, const std::string &data) const {
     wb_error e{};
     if (!h_ || !h_->append_file) throw Failure("host offers no file output");
-    if (h_->append_file(h_->ctx, rel.c_str(), data.data(), data.size(), &e) != 0)
-      throw Failure(e.message);
+    if (h_->append_file(h_->ctx, rel.c_str(), data.data(), data.size(), &e) != 0) throw Failure(e.message);
   }
   std::string output_dir() const { return h_ && h_->output_dir ? h_->output_dir : ""; }
 
@@ -214,7 +213,7 @@ template <class Model>
 constexpr void add_state_hooks(wb_model_desc &d) {
   // a model with `std::string save_state()`, `void load_state(const std::string&)` and a
   // member `std::string wb_state_buffer_` takes part in checkpoints
-  if constexpr (requires(Model &m, const std::string &s) {
+  if constexpr (requires(Model & m, const std::string &s) {
                   m.save_state();
                   m.load_state(s);
                   m.wb_state_buffer_;
@@ -225,8 +224,8 @@ constexpr void add_state_hooks(wb_model_desc &d) {
 }
 // The part of a descriptor every stage fills the same way.
 template <class Model>
-constexpr wb_model_desc base_desc(wb_stage stage, const char *name, const char *version,
-                                  const char *doc, const wb_param *params, size_t n_params) {
+constexpr wb_model_desc base_desc(wb_stage stage, const char *name, const char *version, const char *doc,
+                                  const wb_param *params, size_t n_params) {
   wb_model_desc d{};
   d.stage = stage;
   d.name = name;
@@ -241,10 +240,10 @@ constexpr wb_model_desc base_desc(wb_stage stage, const char *name, const char *
 }  // namespace detail
 
 template <class Model, size_t NP>
-constexpr wb_model_desc pair_model(wb_stage stage, const char *name, const char *version,
-                                   const char *doc, const wb_param (&params)[NP],
-                                   uint32_t fields_read = 0, size_t history_slots = 0,
-                                   const wb_knob *knobs = nullptr, size_t n_knobs = 0) {
+constexpr wb_model_desc pair_model(wb_stage stage, const char *name, const char *version, const char *doc,
+                                   const wb_param (&params)[NP], uint32_t fields_read = 0,
+                                   size_t history_slots = 0, const wb_knob *knobs = nullptr,
+                                   size_t n_knobs = 0) {
   wb_model_desc d = detail::base_desc<Model>(stage, name, version, doc, params, NP);
   d.fields_read = fields_read;
   d.history_slots = history_slots;
@@ -263,8 +262,8 @@ constexpr wb_model_desc pair_model(wb_stage stage, const char *name, const char 
 
 // A drag closure: `void compute(wb_particle_batch &b) const` fills b.f_hat.
 template <class Model>
-constexpr wb_model_desc particle_model(wb_stage stage, const char *name, const char *version,
-                                       const char *doc, const wb_param *params, size_t n_params,
+constexpr wb_model_desc particle_model(wb_stage stage, const char *name, const char *version, const char *doc,
+                                       const wb_param *params, size_t n_params,
                                        const wb_knob *knobs = nullptr, size_t n_knobs = 0) {
   wb_model_desc d = detail::base_desc<Model>(stage, name, version, doc, params, n_params);
   d.knobs = knobs;
@@ -273,9 +272,9 @@ constexpr wb_model_desc particle_model(wb_stage stage, const char *name, const c
   return d;
 }
 template <class Model, size_t NP>
-constexpr wb_model_desc particle_model(wb_stage stage, const char *name, const char *version,
-                                       const char *doc, const wb_param (&params)[NP],
-                                       const wb_knob *knobs = nullptr, size_t n_knobs = 0) {
+constexpr wb_model_desc particle_model(wb_stage stage, const char *name, const char *version, const char *doc,
+                                       const wb_param (&params)[NP], const wb_knob *knobs = nullptr,
+                                       size_t n_knobs = 0) {
   return particle_model<Model>(stage, name, version, doc, params, NP, knobs, n_knobs);
 }
 // A closure without parameters (most published drag laws have none).
@@ -287,9 +286,8 @@ constexpr wb_model_desc particle_model(wb_stage stage, const char *name, const c
 
 // `fields_read` may hold WB_VIEW_* bits (optional, costly parts of the state view).
 template <class Model, size_t NP>
-constexpr wb_model_desc analysis_model(const char *name, const char *version,
-                                       const char *doc, const wb_param (&params)[NP],
-                                       uint32_t fields_read = 0) {
+constexpr wb_model_desc analysis_model(const char *name, const char *version, const char *doc,
+                                       const wb_param (&params)[NP], uint32_t fields_read = 0) {
   wb_model_desc d = detail::base_desc<Model>(WB_STAGE_ANALYSIS, name, version, doc, params, NP);
   d.fields_read = fields_read;
   d.analyze = &detail::analyze<Model>;
@@ -301,14 +299,16 @@ constexpr wb_model_desc analysis_model(const char *name, const char *version,
 
 // Defines the ABI stamp (plain data, read before any plugin code runs) and the entry
 // point, both exported as Boost.DLL aliases in the "wetbed" section.
-#define WB_DEFINE_PLUGIN(family, models_array)                                           \
-  namespace {                                                                            \
-  const wb_plugin_desc wb_plugin_desc_ = {                                               \
-      WB_ABI_MAJOR, WB_ABI_MINOR, family, models_array,                                  \
-      sizeof(models_array) / sizeof((models_array)[0]), sizeof(wb_model_desc)};          \
-  }                                                                                      \
-  extern "C" const wb_plugin_desc *wb_plugin_entry_impl() { return &wb_plugin_desc_; }   \
-  extern "C" const wb_abi_stamp wb_abi_stamp_impl = {WB_ABI_MAJOR, WB_ABI_MINOR,         \
-                                                     WB_BUILD_FINGERPRINT};              \
-  BOOST_DLL_ALIAS_SECTIONED(wb_plugin_entry_impl, wetbed_plugin_entry, wetbed)           \
+#define WB_DEFINE_PLUGIN(family, models_array)                                                          \
+  namespace {                                                                                           \
+  const wb_plugin_desc wb_plugin_desc_ = {WB_ABI_MAJOR,                                                 \
+                                          WB_ABI_MINOR,                                                 \
+                                          family,                                                       \
+                                          models_array,                                                 \
+                                          sizeof(models_array) / sizeof((models_array)[0]),             \
+                                          sizeof(wb_model_desc)};                                       \
+  }                                                                                                     \
+  extern "C" const wb_plugin_desc *wb_plugin_entry_impl() { return &wb_plugin_desc_; }                  \
+  extern "C" const wb_abi_stamp wb_abi_stamp_impl = {WB_ABI_MAJOR, WB_ABI_MINOR, WB_BUILD_FINGERPRINT}; \
+  BOOST_DLL_ALIAS_SECTIONED(wb_plugin_entry_impl, wetbed_plugin_entry, wetbed)                          \
   BOOST_DLL_ALIAS_SECTIONED(wb_abi_stamp_impl, wetbed_abi_stamp, wetbed)

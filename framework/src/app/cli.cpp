@@ -87,10 +87,14 @@ Args parse_args(int argc, char **argv) {
   };
   for (std::size_t k = 1; k < v.size(); ++k) {
     const std::string &s = v[k];
-    if (s == "--set") a.sets.push_back(value(k, s));
-    else if (s.rfind("--set=", 0) == 0) a.sets.push_back(s.substr(6));
-    else if (s == "--out") a.out = value(k, s);
-    else if (s == "--path") a.paths.push_back(value(k, s));
+    if (s == "--set")
+      a.sets.push_back(value(k, s));
+    else if (s.rfind("--set=", 0) == 0)
+      a.sets.push_back(s.substr(6));
+    else if (s == "--out")
+      a.out = value(k, s);
+    else if (s == "--path")
+      a.paths.push_back(value(k, s));
     else if (s == "--only") {
       std::string list = value(k, s);  // NAME or NAME,NAME,...
       for (std::size_t at = 0; at <= list.size();) {
@@ -98,9 +102,10 @@ Args parse_args(int argc, char **argv) {
         if (comma > at) a.only.push_back(list.substr(at, comma - at));
         at = comma + 1;
       }
-    }
-    else if (s == "--resume") a.resume = value(k, s);
-    else if (s == "--allow-changed-diagnostics") a.allow_changed_diagnostics = true;
+    } else if (s == "--resume")
+      a.resume = value(k, s);
+    else if (s == "--allow-changed-diagnostics")
+      a.allow_changed_diagnostics = true;
     else if (s == "--threads" || s == "--jobs") {
       const std::string t = value(k, s);
       int n = -1;
@@ -110,13 +115,20 @@ Args parse_args(int argc, char **argv) {
       }
       if (n < 1) throw InputError(s + ": expected a positive integer, got '" + t + "'");
       (s == "--jobs" ? a.jobs : a.threads) = n;
-    } else if (s == "--json") a.json = true;
-    else if (s == "--overwrite") a.overwrite = true;
-    else if (s == "--keep-completed") a.keep_completed = true;
-    else if (s == "--quiet") a.quiet = true;
-    else if (s == "--print") a.print = true;
-    else if (s.rfind("--", 0) == 0) throw InputError("unknown option '" + s + "'\n" + kUsage);
-    else a.positional.push_back(s);
+    } else if (s == "--json")
+      a.json = true;
+    else if (s == "--overwrite")
+      a.overwrite = true;
+    else if (s == "--keep-completed")
+      a.keep_completed = true;
+    else if (s == "--quiet")
+      a.quiet = true;
+    else if (s == "--print")
+      a.print = true;
+    else if (s.rfind("--", 0) == 0)
+      throw InputError("unknown option '" + s + "'\n" + kUsage);
+    else
+      a.positional.push_back(s);
   }
   return a;
 }
@@ -180,8 +192,8 @@ int cmd_describe(const Args &a) {
     return kExitOk;
   }
   const auto &j = *d;
-  std::cout << j.value("name", "") << "@" << j.value("version", "") << "  [" << j.value("stage", "")
-            << "]  " << j.value("library", "") << "\n\n"
+  std::cout << j.value("name", "") << "@" << j.value("version", "") << "  [" << j.value("stage", "") << "]  "
+            << j.value("library", "") << "\n\n"
             << j.value("doc", "") << "\n\nparameters:\n";
   for (const auto &p : j.value("params", nlohmann::json::array())) {
     std::cout << "  " << p.value("name", "") << " (" << p.value("type", "");
@@ -192,8 +204,10 @@ int cmd_describe(const Args &a) {
                 << (p.contains("min") ? p["min"].dump() : "-inf") << ", "
                 << (p.contains("max") ? p["max"].dump() : "inf")
                 << (p.value("max_exclusive", false) || !p.contains("max") ? ")" : "]");
-    if (p.value("required", false)) std::cout << " required";
-    else if (p.contains("default")) std::cout << " default " << p["default"].dump();
+    if (p.value("required", false))
+      std::cout << " required";
+    else if (p.contains("default"))
+      std::cout << " default " << p["default"].dump();
     if (p.contains("choices")) std::cout << " choices " << p["choices"].dump();
     std::cout << "\n      " << p.value("doc", "") << "\n";
   }
@@ -208,7 +222,8 @@ int cmd_check(const Args &a) {
     std::cout << s.resolved.dump(2) << "\n";
   } else {
     std::size_t n = 0;
-    for (const auto &ps : s.particles) n += ps.insert == ParticleSet::Insert::List ? ps.positions.size() : ps.count;
+    for (const auto &ps : s.particles)
+      n += ps.insert == ParticleSet::Insert::List ? ps.positions.size() : ps.count;
     std::cout << "ok: " << a.positional[0] << " — " << s.particles.size() << " particle set(s)"
               << (n ? ", " + std::to_string(n) + " particles" : std::string()) << ", dt = " << s.dt
               << " s, end = " << s.end << " s\n";
@@ -223,7 +238,8 @@ std::string default_out_dir(const std::string &scene) {
 }
 
 int cmd_study(const Args &a) {
-  if (a.positional.size() != 1) throw InputError("usage: wetbed study STUDY [--out DIR] [--jobs N] [--set PATH=VALUE ...]");
+  if (a.positional.size() != 1)
+    throw InputError("usage: wetbed study STUDY [--out DIR] [--jobs N] [--set PATH=VALUE ...]");
   StudyOptions opt;
   opt.out = a.out;
   opt.sets = a.sets;
@@ -240,11 +256,13 @@ int cmd_study(const Args &a) {
 int cmd_run(const Args &a) {
   if (!a.resume.empty()) {
     if (!a.positional.empty() || !a.sets.empty() || !a.out.empty() || a.overwrite)
-      throw InputError("--resume DIR continues the run in DIR with the scene of its checkpoint: give no SCENE, "
-                       "--set, --out or --overwrite");
+      throw InputError(
+          "--resume DIR continues the run in DIR with the scene of its checkpoint: give no SCENE, "
+          "--set, --out or --overwrite");
     return resume_run(a.resume, a.threads, a.quiet, a.allow_changed_diagnostics);
   }
-  if (a.positional.size() != 1) throw InputError("usage: wetbed run SCENE [--out DIR] [--set PATH=VALUE ...]");
+  if (a.positional.size() != 1)
+    throw InputError("usage: wetbed run SCENE [--out DIR] [--set PATH=VALUE ...]");
   PluginRegistry reg;
   Scene scene = load_scene(a.positional[0], a.sets, reg);
   const std::string dir = a.out.empty() ? default_out_dir(a.positional[0]) : a.out;
@@ -287,11 +305,12 @@ int cli_main(int argc, char **argv) {
                      (dym.empty() ? std::string() : "; did you mean '" + dym + "'?") + "\n" + kUsage);
   } catch (const InputError &e) {
     const bool resuming = argc >= 4 && std::string(argv[2]) == "--resume";
-    print_issues(e, resuming ? "the resume of " + std::string(argv[3])
-                    : argc >= 3 && (std::string(argv[1]) == "run" || std::string(argv[1]) == "check" ||
-                                     std::string(argv[1]) == "study")
-                        ? (std::string(argv[1]) == "study" ? "the study " : "the scene ") + std::string(argv[2])
-                        : "the input");
+    print_issues(e,
+                 resuming ? "the resume of " + std::string(argv[3])
+                 : argc >= 3 && (std::string(argv[1]) == "run" || std::string(argv[1]) == "check" ||
+                                 std::string(argv[1]) == "study")
+                     ? (std::string(argv[1]) == "study" ? "the study " : "the scene ") + std::string(argv[2])
+                     : "the input");
     return kExitInvalidInput;
   } catch (const NonFiniteError &e) {
     std::fprintf(stderr, "error: the run turned non-finite: %s\n", e.what());

@@ -58,9 +58,12 @@ std::vector<double> EvalSweep::values() const {
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) / static_cast<double>(n - 1);
     // the ends exactly as given, so eps=0.4:1:7 ends at 1, not 0.99999999
-    if (k == n - 1) v.push_back(stop);
-    else if (log) v.push_back(start * std::pow(stop / start, t));
-    else v.push_back(start + (stop - start) * t);
+    if (k == n - 1)
+      v.push_back(stop);
+    else if (log)
+      v.push_back(start * std::pow(stop / start, t));
+    else
+      v.push_back(start + (stop - start) * t);
   }
   return v;
 }
@@ -161,8 +164,8 @@ std::unique_ptr<Evaluator> make_evaluator(const std::string &kind) {
   if (kind_it == kinds.end()) {
     std::vector<std::string> names;
     for (const auto &[name, make] : kinds) names.push_back(name);
-    throw InputError("eval kind '" + kind + "' is not available in this build" + detail::suggestion(kind, names) +
-                     "; available: " + detail::join(names));
+    throw InputError("eval kind '" + kind + "' is not available in this build" +
+                     detail::suggestion(kind, names) + "; available: " + detail::join(names));
   }
   return kind_it->second();
 }
@@ -170,10 +173,10 @@ std::unique_ptr<Evaluator> make_evaluator(const std::string &kind) {
 // The keys of one eval sorted into the point the evaluator sees and the model's own
 // parameters: the fixed values (defaults, then --set) and the swept ones.
 struct EvalGrid {
-  EvalPoint fixed;                               // the evaluator's inputs: defaults overridden by --set
-  json fixed_params = json::object();            // the model's parameters given by --set
+  EvalPoint fixed;                                // the evaluator's inputs: defaults overridden by --set
+  json fixed_params = json::object();             // the model's parameters given by --set
   std::vector<std::vector<double>> sweep_values;  // per --sweep, in order
-  std::vector<std::string> swept_params;         // swept model parameters: columns the outputs do not hold
+  std::vector<std::string> swept_params;          // swept model parameters: columns the outputs do not hold
 };
 
 // Sorts the --set and --sweep keys into an EvalGrid, checking each against the
@@ -206,8 +209,9 @@ class KeySorter {
       const bool swept = std::any_of(args_.sweeps.begin(), args_.sweeps.end(),
                                      [&](const EvalSweep &s) { return s.key == in.name; });
       if (in.required && !g.fixed.count(in.name) && !swept)
-        issues_.push_back({in.name, "", "missing input '" + in.name + "' (" + in.doc + "): give --set " + in.name +
-                                            "=VALUE or --sweep " + in.name + "=START:STOP:N"});
+        issues_.push_back({in.name, "",
+                           "missing input '" + in.name + "' (" + in.doc + "): give --set " + in.name +
+                               "=VALUE or --sweep " + in.name + "=START:STOP:N"});
     }
     // the model's parameters as given at the fixed values (the sweep's are checked per point)
     validate_model_params(desc_, g.fixed_params, "", issues_, g.swept_params);
@@ -268,7 +272,8 @@ class KeySorter {
     const Bound b = input_bound(in);
     if (!b.contains(v))
       issues_.push_back({in.name, format_number(v),
-                         how + in.name + " " + b.describe() + (in.unit.empty() || in.unit == "1" ? "" : " " + in.unit) +
+                         how + in.name + " " + b.describe() +
+                             (in.unit.empty() || in.unit == "1" ? "" : " " + in.unit) +
                              (in.doc.empty() ? "" : " (" + in.doc + ")")});
   }
 
@@ -322,8 +327,10 @@ void print_grid(const EvalArgs &args, const Evaluator &ev, const KeySorter &keys
     json params = g.fixed_params;
     for (std::size_t k = 0; k < args.sweeps.size(); ++k) {
       const double v = g.sweep_values[k][idx[k]];
-      if (keys.find_input(args.sweeps[k].key)) point[args.sweeps[k].key] = v;
-      else params[args.sweeps[k].key] = v;
+      if (keys.find_input(args.sweeps[k].key))
+        point[args.sweeps[k].key] = v;
+      else
+        params[args.sweeps[k].key] = v;
     }
     const ModelInstance &inst = models.get(params);
     const std::vector<double> values = ev.evaluate(inst, point);
@@ -332,8 +339,8 @@ void print_grid(const EvalArgs &args, const Evaluator &ev, const KeySorter &keys
                         " values for " + std::to_string(outputs.size()) + " outputs");
     for (std::size_t k = 0; k < values.size(); ++k)
       if (!std::isfinite(values[k]))
-        throw PluginError(inst.label() + " gave " + outputs[k].name + " = " + format_number(values[k]) + " at " +
-                          point_text(point, params));
+        throw PluginError(inst.label() + " gave " + outputs[k].name + " = " + format_number(values[k]) +
+                          " at " + point_text(point, params));
     if (table) {
       std::string row;
       for (const auto &p : g.swept_params) row += format_number(params[p].get<double>()) + ",";
@@ -358,9 +365,12 @@ EvalArgs parse_eval_args(const std::vector<std::string> &words) {
   std::vector<std::string> positional;
   for (std::size_t k = 0; k < words.size(); ++k) {
     const std::string &w = words[k];
-    if (w == "--set") list = List::Set;
-    else if (w == "--sweep") list = List::Sweep;
-    else if (w == "--csv") a.csv = true, list = List::None;
+    if (w == "--set")
+      list = List::Set;
+    else if (w == "--sweep")
+      list = List::Sweep;
+    else if (w == "--csv")
+      a.csv = true, list = List::None;
     else if (w == "--path") {
       if (k + 1 >= words.size()) throw InputError("--path needs a folder");
       a.plugin_paths.push_back(words[++k]);
@@ -392,7 +402,8 @@ int run_eval(const EvalArgs &args, std::ostream &out) {
   for (auto &d : PluginRegistry::default_search_paths()) dirs.push_back(d);
   reg.load_directories(dirs);
   const LoadedModel *lm = reg.find(args.model);
-  if (!lm || lm->desc->stage != ev->stage()) throw InputError(reg.unknown_model_message(args.model, ev->stage()));
+  if (!lm || lm->desc->stage != ev->stage())
+    throw InputError(reg.unknown_model_message(args.model, ev->stage()));
   const std::vector<EvalInput> inputs = ev->inputs();
   KeySorter keys(args, *lm->desc, inputs);
   const EvalGrid grid = keys.sort();

@@ -35,7 +35,7 @@ namespace wetbed {
 struct EvalInput {
   std::string name, unit, doc;
   std::optional<double> default_value;  // nullopt: only present when the user gives it
-  bool required = false;                 // the framework reports it missing
+  bool required = false;                // the framework reports it missing
   double min = -HUGE_VAL, max = HUGE_VAL;
   bool min_exclusive = false, max_exclusive = false;
 };
@@ -68,10 +68,11 @@ struct EvaluatorRegistration {
   EvaluatorRegistration(const char *kind, EvaluatorFactory make);
 };
 
-#define WETBED_REGISTER_EVALUATOR(kind, Type)                                    \
-  namespace {                                                                    \
-  const ::wetbed::EvaluatorRegistration wb_evaluator_registration_(              \
-      kind, [] { return std::unique_ptr<::wetbed::Evaluator>(new Type()); });    \
+#define WETBED_REGISTER_EVALUATOR(kind, Type)                                 \
+  namespace {                                                                 \
+  const ::wetbed::EvaluatorRegistration wb_evaluator_registration_(kind, [] { \
+    return std::unique_ptr<::wetbed::Evaluator>(new Type());                  \
+  });                                                                         \
   }
 
 // ---- the parts, public for tests ------------------------------------------------------
@@ -88,7 +89,7 @@ struct EvalArgs {
   std::vector<std::pair<std::string, nlohmann::json>> sets;  // in the order given
   std::vector<EvalSweep> sweeps;
   std::vector<std::string> plugin_paths;  // --path DIR
-  bool csv = false;                        // --csv: a table even for one point
+  bool csv = false;                       // --csv: a table even for one point
 };
 
 // Parses the words after `eval`. Throws InputError naming the offending word.

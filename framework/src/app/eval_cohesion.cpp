@@ -27,23 +27,32 @@ class CohesionEvaluator final : public Evaluator {
   std::vector<EvalInput> inputs() const override {
     const double inf = HUGE_VAL;
     return {
-        {"radius", "m", "radius of particle i (default: Tang et al. 2017, 1.5 mm)", 1.5e-3, false, 0, inf, true,
-         false},
-        {"radius_j", "m", "radius of particle j (default: radius); not with wall", std::nullopt, false, 0, inf, true,
-         false},
+        {"radius", "m", "radius of particle i (default: Tang et al. 2017, 1.5 mm)", 1.5e-3, false, 0, inf,
+         true, false},
+        {"radius_j", "m", "radius of particle j (default: radius); not with wall", std::nullopt, false, 0,
+         inf, true, false},
         {"wall", "1", "1 or true: the partner is a wall (plane)", 0.0, false, 0, 1, false, false},
         {"gap", "m", "surface-to-surface gap S, < 0 in overlap", std::nullopt, true, -inf, inf, false, false},
-        {"volume", "m^3", "liquid volume V of the bridge (0: no bridge)", std::nullopt, true, 0, inf, false, false},
+        {"volume", "m^3", "liquid volume V of the bridge (0: no bridge)", std::nullopt, true, 0, inf, false,
+         false},
         {"v_n", "m/s", "relative normal velocity, > 0 approaching", 0.0, false, -inf, inf, false, false},
-        {"v_t", "m/s", "relative tangential velocity of the contact points", 0.0, false, -inf, inf, false, false},
+        {"v_t", "m/s", "relative tangential velocity of the contact points", 0.0, false, -inf, inf, false,
+         false},
     };
   }
 
   std::vector<EvalOutput> outputs() const override {
-    return {{"radius", "m"},        {"radius_j", "m"},           {"wall", "1"},
-            {"gap", "m"},           {"volume", "m^3"},           {"v_n", "m/s"},
-            {"v_t", "m/s"},         {"capillary", "N"},          {"viscous_normal", "N"},
-            {"viscous_tangential", "N"}, {"rupture_distance", "m"}};
+    return {{"radius", "m"},
+            {"radius_j", "m"},
+            {"wall", "1"},
+            {"gap", "m"},
+            {"volume", "m^3"},
+            {"v_n", "m/s"},
+            {"v_t", "m/s"},
+            {"capillary", "N"},
+            {"viscous_normal", "N"},
+            {"viscous_tangential", "N"},
+            {"rupture_distance", "m"}};
   }
 
   std::vector<double> evaluate(const ModelInstance &model, const EvalPoint &point) const override {
@@ -95,13 +104,12 @@ class CohesionEvaluator final : public Evaluator {
       fn = ftx = fty = ftz = 0.0;
       model.compute_pairs(b, "cohesion");
     };
-    run();  // at rest: the capillary force alone
+    run();                              // at rest: the capillary force alone
     const double capillary = 0.0 - fn;  // +0, not -0, for a pair without force
     vn = point.at("v_n");
     vtx = point.at("v_t");
     run();
-    return {r_i,    r_j,          wall,     gap, volume, vn, vtx, capillary, fn + capillary,
-            0.0 - ftx, rupture};
+    return {r_i, r_j, wall, gap, volume, vn, vtx, capillary, fn + capillary, 0.0 - ftx, rupture};
   }
 };
 

@@ -24,22 +24,29 @@ class DragEvaluator final : public Evaluator {
   std::vector<EvalInput> inputs() const override {
     const double inf = HUGE_VAL;
     EvalInput eps{"eps", "1", "gas (void) fraction at the particle", std::nullopt, true, 0, 1, true, false};
-    EvalInput re{"re", "1", "particle Reynolds number rho_g eps d W / mu; or give slip", std::nullopt, false,
-                 0, inf, false, false};
+    EvalInput re{"re",         "1",   "particle Reynolds number rho_g eps d W / mu; or give slip",
+                 std::nullopt, false, 0,
+                 inf,          false, false};
     EvalInput slip{"slip", "m/s", "slip speed W = |u_g - v_p|; or give re", std::nullopt, false, 0, inf,
-                   false, false};
-    EvalInput d{"diameter", "m", "particle diameter (default: Tang et al. 2017, 3 mm)", 3e-3, false, 0, inf,
-                true, false};
+                   false,  false};
+    EvalInput d{"diameter", "m",  "particle diameter (default: Tang et al. 2017, 3 mm)", 3e-3, false, 0, inf,
+                true,       false};
     EvalInput rho{"gas_density", "kg/m^3", "gas density (default: air)", 1.2, false, 0, inf, true, false};
-    EvalInput mu{"gas_viscosity", "Pa s", "gas dynamic viscosity (default: air)", 1.8e-5, false, 0, inf,
-                 true, false};
+    EvalInput mu{
+        "gas_viscosity", "Pa s", "gas dynamic viscosity (default: air)", 1.8e-5, false, 0, inf, true, false};
     return {eps, re, slip, d, rho, mu};
   }
 
   std::vector<EvalOutput> outputs() const override {
-    return {{"eps", "1"},          {"re", "1"},        {"slip", "m/s"},
-            {"diameter", "m"},     {"gas_density", "kg/m^3"}, {"gas_viscosity", "Pa s"},
-            {"f_hat", "1"},        {"beta", "kg/(m^3 s)"},    {"force", "N"}};
+    return {{"eps", "1"},
+            {"re", "1"},
+            {"slip", "m/s"},
+            {"diameter", "m"},
+            {"gas_density", "kg/m^3"},
+            {"gas_viscosity", "Pa s"},
+            {"f_hat", "1"},
+            {"beta", "kg/(m^3 s)"},
+            {"force", "N"}};
   }
 
   std::vector<double> evaluate(const ModelInstance &model, const EvalPoint &point) const override {

@@ -31,7 +31,8 @@ int resume_run(const std::string &dir, int threads, bool quiet, bool allow_chang
   RunOptions opt;
   opt.threads = threads;
   opt.progress = !quiet && isatty(STDERR_FILENO);
-  return execute_run(scene, out, opt, (std::filesystem::path(out.path()) / "resolved.json").string(), &loaded);
+  return execute_run(scene, out, opt, (std::filesystem::path(out.path()) / "resolved.json").string(),
+                     &loaded);
 }
 
 }  // namespace wetbed

@@ -26,7 +26,8 @@ int execute_run(const Scene &scene, OutputDir &out, RunOptions opt, const std::s
   spdlog::default_logger()->sinks().push_back(file_sink);
   nlohmann::json meta;
   if (resume) {
-    for (const auto &s : resume->skipped) spdlog::warn("skipping checkpoint {}; falling back to an older one", s);
+    for (const auto &s : resume->skipped)
+      spdlog::warn("skipping checkpoint {}; falling back to an older one", s);
     meta = nlohmann::json::parse(resume->sections.at("meta"));
     spdlog::info("wetbed {} resumes {} from {} (t = {} s, step {})", WETBED_VERSION, out.path(), resume->path,
                  meta.at("time").get<double>(), meta.at("step").get<std::uint64_t>());

@@ -47,18 +47,28 @@ Shape run_shape(const StudyOptions &opt, const study::Plan &p) {
   Shape s;
   s.jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(p.file_jobs.value_or(1));
   s.jobs = std::max(1, std::min(s.jobs, static_cast<int>(p.variants.size())));
-  s.threads = opt.threads > 0 ? opt.threads : static_cast<int>(p.file_threads.value_or(std::max(1, cores / s.jobs)));
+  s.threads =
+      opt.threads > 0 ? opt.threads : static_cast<int>(p.file_threads.value_or(std::max(1, cores / s.jobs)));
   if (s.jobs * s.threads > cores)
-    spdlog::warn("{} runs x {} threads exceed the {} cores: the runs slow each other and their costs are not comparable",
-                 s.jobs, s.threads, cores);
+    spdlog::warn(
+        "{} runs x {} threads exceed the {} cores: the runs slow each other and their costs are not "
+        "comparable",
+        s.jobs, s.threads, cores);
   return s;
 }
 
 // The report's header; `command` is the study's command line as it was effectively run.
 study::StudyInfo study_info(const std::string &study_file, const StudyOptions &opt, const study::Plan &p,
                             Shape shape) {
-  study::StudyInfo info{study::fs::absolute(study_file).string(), p.scene_path.string(), p.description, "",
-                        study::machine_text(), study::utc_now(), shape.jobs, shape.threads, 0};
+  study::StudyInfo info{study::fs::absolute(study_file).string(),
+                        p.scene_path.string(),
+                        p.description,
+                        "",
+                        study::machine_text(),
+                        study::utc_now(),
+                        shape.jobs,
+                        shape.threads,
+                        0};
   info.command = "wetbed study " + study_file;
   for (const auto &s : opt.sets) info.command += " --set " + s;
   if (!opt.out.empty()) info.command += " --out " + opt.out;
@@ -78,15 +88,15 @@ int run_study(const std::string &study_file, const StudyOptions &opt) {
     return kExitOk;
   }
   std::vector<study::Variant> &vs = plan.variants;
-  const fs::path out = fs::absolute(opt.out.empty() ? fs::path("out") / fs::path(study_file).stem()
-                                                    : fs::path(opt.out));
+  const fs::path out =
+      fs::absolute(opt.out.empty() ? fs::path("out") / fs::path(study_file).stem() : fs::path(opt.out));
   study::prepare_folders(vs, out, opt);
   const Shape shape = run_shape(opt, plan);
   const std::string exe = fs::read_symlink("/proc/self/exe").string();
   study::StudyInfo info = study_info(study_file, opt, plan, shape);
   if (!opt.quiet)
-    std::printf("study %s: %zu variant(s), %d at once, %d thread(s) each -> %s\n", study_file.c_str(), vs.size(),
-                shape.jobs, shape.threads, out.string().c_str());
+    std::printf("study %s: %zu variant(s), %d at once, %d thread(s) each -> %s\n", study_file.c_str(),
+                vs.size(), shape.jobs, shape.threads, out.string().c_str());
   std::fflush(stdout);
   study::run_variants(vs, exe, shape.jobs, shape.threads, opt.quiet);
 
@@ -95,8 +105,10 @@ int run_study(const std::string &study_file, const StudyOptions &opt) {
   std::size_t failed = 0;
   std::vector<std::string> completed;
   for (const study::Variant &v : vs) {
-    if (v.summary.is_null()) ++failed;
-    else completed.push_back(v.dir.string());
+    if (v.summary.is_null())
+      ++failed;
+    else
+      completed.push_back(v.dir.string());
   }
   study::run_compare_tool(completed, out, exe);
   if (!opt.quiet)

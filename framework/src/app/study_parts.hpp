@@ -39,7 +39,7 @@ struct Variant {
   std::string name, group, description;
   std::string origin;  // where in the study file it comes from, for messages
   Overrides ov;
-  json scene;          // base + overrides, plugin folders absolute: <dir>/scene.json
+  json scene;  // base + overrides, plugin folders absolute: <dir>/scene.json
   fs::path dir;
   // results
   std::string status = "not run", error;
@@ -94,8 +94,8 @@ std::string fmt_short(double x);  // "%.4g"
 std::string machine_text();       // "host, N cores (cpu model)"
 std::string utc_now();
 // study.csv, study.md and study.json in `out`.
-void write_report(const fs::path &out, const StudyInfo &info, const std::vector<Variant> &vs, const Variant *ref,
-                  const Variant *def);
+void write_report(const fs::path &out, const StudyInfo &info, const std::vector<Variant> &vs,
+                  const Variant *ref, const Variant *def);
 // tools/compare_runs.py's overlay plots of the completed runs in <out>/compare, when the
 // tool is found and two or more runs completed; its failure is only a warning.
 void run_compare_tool(const std::vector<std::string> &completed, const fs::path &out, const fs::path &exe);

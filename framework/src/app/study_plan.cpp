@@ -33,9 +33,17 @@ using detail::path_index;
 using detail::path_key;
 
 // ---- the allowed keys of a study file ----------------------------------------------------
-const std::vector<Key> kStudyKeys = {{"schema_version", true}, {"description"}, {"scene", true},
-                                     {"set"},     {"unset"},   {"variants"},      {"product"},
-                                     {"sweep"},   {"reference"}, {"default"},     {"jobs"},
+const std::vector<Key> kStudyKeys = {{"schema_version", true},
+                                     {"description"},
+                                     {"scene", true},
+                                     {"set"},
+                                     {"unset"},
+                                     {"variants"},
+                                     {"product"},
+                                     {"sweep"},
+                                     {"reference"},
+                                     {"default"},
+                                     {"jobs"},
                                      {"threads"}};
 const std::vector<Key> kVariantKeys = {{"name", true}, {"description"}, {"group"}, {"set"}, {"unset"}};
 const std::vector<Key> kAxisKeys = {{"name", true}, {"path"}, {"values"}, {"levels"}};
@@ -101,25 +109,28 @@ const json *value_at(const json &root, const std::string &path) {
 // Applies unset, then set; issues carry the scene path.
 void apply(json &scene, const Overrides &ov, std::vector<Issue> &issues) {
   for (const auto &u : ov.unset)
-    if (!remove_path(scene, u))
-      issues.push_back({u, "", "unset: the scene has no value at this path"});
+    if (!remove_path(scene, u)) issues.push_back({u, "", "unset: the scene has no value at this path"});
   apply_overrides(scene, ov.set, issues);
 }
 
 // ---- names -------------------------------------------------------------------------------
 bool name_char(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
-         c == '_' || c == '-' || c == '+';
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+         c == '-' || c == '+';
 }
 
 // A value as a short name part: strings as they are, numbers as short text ("1e-05"),
 // characters a folder name should not hold replaced by '_'; "" for arrays and objects.
 std::string value_label(const json &v) {
   std::string s;
-  if (v.is_string()) s = v.get<std::string>();
-  else if (v.is_boolean()) s = v.get<bool>() ? "true" : "false";
-  else if (v.is_number()) s = num_text(v.get<double>());
-  else return "";
+  if (v.is_string())
+    s = v.get<std::string>();
+  else if (v.is_boolean())
+    s = v.get<bool>() ? "true" : "false";
+  else if (v.is_number())
+    s = num_text(v.get<double>());
+  else
+    return "";
   for (char &c : s)
     if (!name_char(c)) c = '_';
   return s;
@@ -127,11 +138,9 @@ std::string value_label(const json &v) {
 
 std::string name_problem(const std::string &name) {
   if (name.empty()) return "a variant name must not be empty";
-  if (name[0] == '.' || name[0] == '-')
-    return "a variant name must not start with '.' or '-'";
+  if (name[0] == '.' || name[0] == '-') return "a variant name must not start with '.' or '-'";
   for (char c : name)
-    if (!name_char(c))
-      return "a variant name is a folder name: letters, digits and . _ - + only";
+    if (!name_char(c)) return "a variant name is a folder name: letters, digits and . _ - + only";
   if (std::find(kReservedNames.begin(), kReservedNames.end(), name) != kReservedNames.end())
     return "'" + name + "' is reserved (a folder of the study's own outputs)";
   return "";
@@ -179,15 +188,18 @@ class StudyReader {
         for (auto it = s->begin(); it != s->end(); ++it) keys.push_back(it.key());
         std::sort(keys.begin(), keys.end(), natural_less);
         for (const auto &key : keys) {
-          if (key.empty()) c_.error(path_key(at, "\"\""), &s->at(key), "empty scene path");
-          else ov.set.push_back(key + "=" + s->at(key).dump());
+          if (key.empty())
+            c_.error(path_key(at, "\"\""), &s->at(key), "empty scene path");
+          else
+            ov.set.push_back(key + "=" + s->at(key).dump());
         }
       } else if (s->is_array()) {
         for (std::size_t k = 0; k < s->size(); ++k) {
           const json &e = (*s)[k];
           if (!e.is_string() || e.get<std::string>().find('=') == std::string::npos)
             c_.error(path_index(at, k), &e, "expected \"PATH=VALUE\" as for --set");
-          else ov.set.push_back(e.get<std::string>());
+          else
+            ov.set.push_back(e.get<std::string>());
         }
       } else {
         c_.error(at, s, "expected an object {\"scene.path\": value, ...} or an array of \"PATH=VALUE\"");
@@ -198,7 +210,8 @@ class StudyReader {
         const json &e = (*u)[k];
         if (!e.is_string() || e.get<std::string>().empty())
           c_.error(path_index(o.at("unset"), k), &e, "expected a scene path such as \"effects.cohesion\"");
-        else ov.unset.push_back(e.get<std::string>());
+        else
+          ov.unset.push_back(e.get<std::string>());
       }
     return ov;
   }
@@ -208,8 +221,8 @@ class StudyReader {
   // One axis of "product" or "sweep": its labelled override sets.
   struct Level {
     std::string label;
-    std::string path;    // the axis path ("" for levels)
-    json value;          // the value at path (null for levels)
+    std::string path;  // the axis path ("" for levels)
+    json value;        // the value at path (null for levels)
     Overrides ov;
   };
   struct Axis {
@@ -224,8 +237,9 @@ class StudyReader {
     if (v->is_object()) return shorthand_axes(*v, at);
     std::vector<Axis> out;
     if (!v->is_array()) {
-      c_.error(at, v, "expected an array of axes [{\"name\", \"path\", \"values\"} or {\"name\", \"levels\"}] "
-                      "or an object {\"scene.path\": [values]}");
+      c_.error(at, v,
+               "expected an array of axes [{\"name\", \"path\", \"values\"} or {\"name\", \"levels\"}] "
+               "or an object {\"scene.path\": [values]}");
       return out;
     }
     for (std::size_t k = 0; k < v->size(); ++k)
@@ -240,7 +254,8 @@ class StudyReader {
     for (auto it = v.begin(); it != v.end(); ++it) {
       const std::string apath = path_key(at, "\"" + it.key() + "\"");
       if (!it.value().is_array() || it.value().empty()) {
-        c_.error(apath, &it.value(), "expected a non-empty array of values for scene path '" + it.key() + "'");
+        c_.error(apath, &it.value(),
+                 "expected a non-empty array of values for scene path '" + it.key() + "'");
         continue;
       }
       const auto steps = path_steps(it.key());
@@ -263,7 +278,8 @@ class StudyReader {
       return std::nullopt;
     }
     if (values) {
-      if (!o.has("path")) c_.error(o.at("path"), nullptr, "missing required key 'path' (the scene path the values go to)");
+      if (!o.has("path"))
+        c_.error(o.at("path"), nullptr, "missing required key 'path' (the scene path the values go to)");
       const std::string path = text(o, "path");
       if (!values->is_array() || values->empty()) {
         c_.error(o.at("values"), values, "expected a non-empty array of values");
@@ -272,7 +288,8 @@ class StudyReader {
       add_values(a, path, *values, o.at("values"), true);
       return a;
     }
-    if (o.has("path")) c_.error(o.at("path"), o.get("path"), "\"path\" goes with \"values\"; a level sets its own paths");
+    if (o.has("path"))
+      c_.error(o.at("path"), o.get("path"), "\"path\" goes with \"values\"; a level sets its own paths");
     if (!levels->is_array() || levels->empty()) {
       c_.error(o.at("levels"), levels, "expected a non-empty array of {\"name\", \"set\", \"unset\"}");
       return std::nullopt;
@@ -410,7 +427,8 @@ class Planner {
     std::vector<Issue> ignored;
     apply(probe, common_, ignored);
     apply_overrides(probe, opt_.sets, ignored);
-    const bool has_base = std::any_of(vs.begin(), vs.end(), [](const Variant &v) { return v.name == "base"; });
+    const bool has_base =
+        std::any_of(vs.begin(), vs.end(), [](const Variant &v) { return v.name == "base"; });
     if (!has_base) {
       Variant b;
       b.name = "base";
@@ -437,19 +455,22 @@ class Planner {
     for (const Variant &v : vs) {
       names.push_back(v.name);
       if (auto [it, fresh] = seen.emplace(v.name, v.origin); !fresh)
-        c_.error(v.origin, nullptr, "variant name '" + v.name + "' is used twice (also by " + it->second + ")");
+        c_.error(v.origin, nullptr,
+                 "variant name '" + v.name + "' is used twice (also by " + it->second + ")");
     }
     return names;
   }
 
   // The variant that root_[key] names ("reference", "default"); null when absent or unknown.
-  const Variant *pick(std::string_view key, const std::vector<Variant> &vs, const std::vector<std::string> &names) {
+  const Variant *pick(std::string_view key, const std::vector<Variant> &vs,
+                      const std::vector<std::string> &names) {
     auto n = c_.string(root_, key);
     if (!n) return nullptr;
     for (const Variant &v : vs)
       if (v.name == *n) return &v;
     c_.error(root_.at(key), root_.get(key),
-             "no variant is named '" + *n + "'" + detail::suggestion(*n, names) + " Variants: " + detail::join(names));
+             "no variant is named '" + *n + "'" + detail::suggestion(*n, names) +
+                 " Variants: " + detail::join(names));
     return nullptr;
   }
 
@@ -457,8 +478,9 @@ class Planner {
   void keep_only(Plan &p, const std::vector<std::string> &names) {
     for (const auto &n : opt_.only)
       if (std::find(names.begin(), names.end(), n) == names.end())
-        issues_.push_back({"", n, "--only: no variant is named '" + n + "'" + detail::suggestion(n, names) +
-                                      " Variants: " + detail::join(names)});
+        issues_.push_back({"", n,
+                           "--only: no variant is named '" + n + "'" + detail::suggestion(n, names) +
+                               " Variants: " + detail::join(names)});
     if (!issues_.empty()) throw InputError(std::move(issues_));
     const std::string ref_name = p.ref ? p.ref->name : "", def_name = p.def ? p.def->name : "";
     std::erase_if(p.variants, [&](const Variant &v) {
@@ -519,6 +541,8 @@ class Planner {
 
 }  // namespace
 
-Plan plan_study(const std::string &study_file, const StudyOptions &opt) { return Planner(study_file, opt).plan(); }
+Plan plan_study(const std::string &study_file, const StudyOptions &opt) {
+  return Planner(study_file, opt).plan();
+}
 
 }  // namespace wetbed::study

@@ -127,7 +127,8 @@ std::vector<std::pair<std::string, double>> cost_of(const Variant &v) {
   }
   if (s.contains("stages") && s["stages"].is_object())
     for (auto it = s["stages"].begin(); it != s["stages"].end(); ++it)
-      if (it.value().is_object()) c.emplace_back("stage." + it.key() + " [s]", it.value().value("seconds", 0.0));
+      if (it.value().is_object())
+        c.emplace_back("stage." + it.key() + " [s]", it.value().value("seconds", 0.0));
   return c;
 }
 
@@ -159,8 +160,8 @@ Table make_table(const std::vector<Variant> &vs, const Variant *ref) {
     // the kernel's own headline objects (summary.json "liquid", the gas phase's, ...)
     if (v.summary.is_object())
       for (auto it = v.summary.begin(); it != v.summary.end(); ++it)
-        if (it.value().is_object() && std::find(kNotObservables.begin(), kNotObservables.end(), it.key()) ==
-                                          kNotObservables.end())
+        if (it.value().is_object() &&
+            std::find(kNotObservables.begin(), kNotObservables.end(), it.key()) == kNotObservables.end())
           flatten(it.value(), it.key(), flat);
     std::map<std::string, json> o;
     for (auto &[k, x] : flat) {
@@ -200,7 +201,8 @@ std::string err_col(const Table &t, const std::string &obs) {
   return obs + (it == t.relative.end() || it->second ? " rel_err" : " abs_err");
 }
 
-std::string write_csv(const std::vector<Variant> &vs, const Table &t, const Variant *ref, const Variant *def) {
+std::string write_csv(const std::vector<Variant> &vs, const Table &t, const Variant *ref,
+                      const Variant *def) {
   // cells joined per row (appending "," + text trips GCC 12's false -Wrestrict)
   std::vector<std::string> head = {"variant", "group", "role", "status", "exit_code", "error"};
   for (const auto &c : t.cost_cols) head.push_back(csv_field(c));
@@ -219,7 +221,8 @@ std::string write_csv(const std::vector<Variant> &vs, const Table &t, const Vari
     }
     for (const auto &o : t.obs_cols) {
       auto it = t.obs[k].find(o);
-      row.push_back(it == t.obs[k].end() || it->second.is_array() ? std::string() : csv_field(value_cell(it->second)));
+      row.push_back(it == t.obs[k].end() || it->second.is_array() ? std::string()
+                                                                  : csv_field(value_cell(it->second)));
       if (t.relative.count(o)) {
         auto e = t.err[k].find(o);
         row.push_back(e == t.err[k].end() ? std::string() : fmt(e->second.value));
@@ -241,7 +244,9 @@ std::string md_header(const StudyInfo &info, const Variant *ref, const Variant *
        std::to_string(info.threads) + " thread(s) each\n";
   s += "- started ";
   s += info.started + ", " + fmt_short(info.seconds) + " s wall for the whole study\n";
-  if (ref) s += "- errors are relative to the reference variant `" + ref->name + "` (absolute where its value is 0)\n";
+  if (ref)
+    s += "- errors are relative to the reference variant `" + ref->name +
+         "` (absolute where its value is 0)\n";
   if (def) s += "- the default setting is variant `" + def->name + "`\n";
   return s;
 }
@@ -287,7 +292,9 @@ std::string md_cost(const std::vector<Variant> &vs, const Table &t, const Varian
     if (ref) {
       auto it = t.cost[k].find(wps);
       s += " ";
-      s += (it != t.cost[k].end() && ref_cost && *ref_cost > 0 ? fmt_short(it->second / *ref_cost) : std::string("-")) + " |";
+      s += (it != t.cost[k].end() && ref_cost && *ref_cost > 0 ? fmt_short(it->second / *ref_cost)
+                                                               : std::string("-")) +
+           " |";
     }
     s += "\n";
   }
@@ -318,8 +325,10 @@ std::string md_observables(const std::vector<Variant> &vs, const Table &t, const
       std::string cell = it == t.obs[k].end() ? "-" : value_cell(it->second);
       if (auto e = t.err[k].find(o); e != t.err[k].end() && &vs[k] != ref) {
         char b[48];
-        if (e->second.relative) std::snprintf(b, sizeof b, " (%+.3g %%)", 100 * e->second.value);
-        else std::snprintf(b, sizeof b, " (abs %+.3g)", e->second.value);
+        if (e->second.relative)
+          std::snprintf(b, sizeof b, " (%+.3g %%)", 100 * e->second.value);
+        else
+          std::snprintf(b, sizeof b, " (abs %+.3g)", e->second.value);
         cell += b;
       }
       s += " ";
@@ -330,25 +339,33 @@ std::string md_observables(const std::vector<Variant> &vs, const Table &t, const
   return s;
 }
 
-std::string write_md(const StudyInfo &info, const std::vector<Variant> &vs, const Table &t, const Variant *ref,
-                     const Variant *def) {
-  return md_header(info, ref, def) + md_variants(vs, ref, def) + md_cost(vs, t, ref) + md_observables(vs, t, ref);
+std::string write_md(const StudyInfo &info, const std::vector<Variant> &vs, const Table &t,
+                     const Variant *ref, const Variant *def) {
+  return md_header(info, ref, def) + md_variants(vs, ref, def) + md_cost(vs, t, ref) +
+         md_observables(vs, t, ref);
 }
 
-json write_json(const StudyInfo &info, const std::vector<Variant> &vs, const Table &t,
-                const Variant *ref, const Variant *def) {
-  json j = {{"study", info.file},     {"scene", info.scene},     {"description", info.description},
-            {"command", info.command}, {"machine", info.machine}, {"started", info.started},
-            {"jobs", info.jobs},       {"threads", info.threads}, {"wall_seconds", info.seconds},
+json write_json(const StudyInfo &info, const std::vector<Variant> &vs, const Table &t, const Variant *ref,
+                const Variant *def) {
+  json j = {{"study", info.file},
+            {"scene", info.scene},
+            {"description", info.description},
+            {"command", info.command},
+            {"machine", info.machine},
+            {"started", info.started},
+            {"jobs", info.jobs},
+            {"threads", info.threads},
+            {"wall_seconds", info.seconds},
             {"reference", ref ? json(ref->name) : json(nullptr)},
             {"default", def ? json(def->name) : json(nullptr)}};
   json arr = json::array();
   for (std::size_t k = 0; k < vs.size(); ++k) {
     const Variant &v = vs[k];
-    json e = {{"name", v.name},       {"group", v.group},          {"origin", v.origin},
-              {"description", v.description}, {"set", v.ov.set},  {"unset", v.ov.unset},
-              {"dir", v.dir.string()}, {"status", v.status},       {"exit_code", v.exit_code},
-              {"error", v.error}};
+    json e = {{"name", v.name},           {"group", v.group},
+              {"origin", v.origin},       {"description", v.description},
+              {"set", v.ov.set},          {"unset", v.ov.unset},
+              {"dir", v.dir.string()},    {"status", v.status},
+              {"exit_code", v.exit_code}, {"error", v.error}};
     json cost = json::object(), obs = json::object(), err = json::object();
     for (const auto &[c, x] : t.cost[k]) cost[c] = std::isfinite(x) ? json(x) : json(nullptr);
     for (const auto &[o, x] : t.obs[k]) obs[o] = x;
@@ -405,8 +422,8 @@ std::string utc_now() {
   return b;
 }
 
-void write_report(const fs::path &out, const StudyInfo &info, const std::vector<Variant> &vs, const Variant *ref,
-                  const Variant *def) {
+void write_report(const fs::path &out, const StudyInfo &info, const std::vector<Variant> &vs,
+                  const Variant *ref, const Variant *def) {
   const Table table = make_table(vs, ref);
   write_file_atomic((out / "study.csv").string(), write_csv(vs, table, ref, def));
   write_file_atomic((out / "study.md").string(), write_md(info, vs, table, ref, def));
@@ -418,7 +435,9 @@ void run_compare_tool(const std::vector<std::string> &completed, const fs::path 
   if (!tool || completed.size() < 2) return;
   // the tools need matplotlib: Debian's python3 (tools/debian-packages.txt) unless told
   const char *py_env = std::getenv("WETBED_PYTHON");
-  const std::string python = py_env && *py_env ? py_env : fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string python = py_env && *py_env                ? py_env
+                             : fs::exists("/usr/bin/python3") ? "/usr/bin/python3"
+                                                              : "python3";
   std::vector<std::string> args{python, tool->string(), "--out", (out / "compare").string()};
   args.insert(args.end(), completed.begin(), completed.end());
   try {

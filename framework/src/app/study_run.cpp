@@ -37,7 +37,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int spawn_wait(const std::vector<std::string> &args, const fs::path &log, bool search_path, double *cpu_seconds) {
+int spawn_wait(const std::vector<std::string> &args, const fs::path &log, bool search_path,
+               double *cpu_seconds) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -84,11 +85,16 @@ std::string last_line(const std::string &text) {
 
 std::string exit_status_name(int code) {
   switch (code) {
-    case kExitOk: return "completed";
-    case kExitInvalidInput: return "invalid input";
-    case kExitNonFinite: return "non-finite";
-    case kExitRuntime: return "runtime error";
-    default: return "exit " + std::to_string(code);
+    case kExitOk:
+      return "completed";
+    case kExitInvalidInput:
+      return "invalid input";
+    case kExitNonFinite:
+      return "non-finite";
+    case kExitRuntime:
+      return "runtime error";
+    default:
+      return "exit " + std::to_string(code);
   }
 }
 
@@ -147,14 +153,15 @@ bool keep_completed_run(Variant &v, std::vector<Issue> &issues) {
     s = json::parse(read_text(summary));
     sc = json::parse(read_text(scene));
   } catch (const std::exception &e) {
-    issues.push_back({"", v.dir.string(), "--keep-completed: the folder's summary.json or scene.json is unreadable (" +
-                                              std::string(e.what()) + "); pass --overwrite to rerun it"});
+    issues.push_back({"", v.dir.string(),
+                      "--keep-completed: the folder's summary.json or scene.json is unreadable (" +
+                          std::string(e.what()) + "); pass --overwrite to rerun it"});
     return false;
   }
   if (sc != v.scene) {
     issues.push_back({"", v.dir.string(),
-                      "--keep-completed: the folder holds a completed run of another scene than variant '" + v.name +
-                          "' has now; pass --overwrite to rerun it, or another --out"});
+                      "--keep-completed: the folder holds a completed run of another scene than variant '" +
+                          v.name + "' has now; pass --overwrite to rerun it, or another --out"});
     return false;
   }
   v.summary = std::move(s);
@@ -176,7 +183,8 @@ bool keep_completed_run(Variant &v, std::vector<Issue> &issues) {
 void print_result(const Variant &v, std::size_t n, std::size_t total) {
   std::string extra;
   if (!v.summary.is_null() && v.summary.value("simulated_time", 0.0) > 0)
-    extra = ", " + fmt_short(v.summary.value("wall_seconds", 0.0) / v.summary["simulated_time"].get<double>()) +
+    extra = ", " +
+            fmt_short(v.summary.value("wall_seconds", 0.0) / v.summary["simulated_time"].get<double>()) +
             " s wall per simulated s";
   std::printf("  [%zu/%zu] %s: %s in %.3g s%s%s\n", n, total, v.name.c_str(), v.status.c_str(), v.run_seconds,
               extra.c_str(), v.error.empty() ? "" : (" — " + v.error).c_str());
@@ -187,7 +195,8 @@ void print_result(const Variant &v, std::size_t n, std::size_t total) {
 
 void prepare_folders(std::vector<Variant> &vs, const fs::path &out, const StudyOptions &opt) {
   if (opt.keep_completed && opt.overwrite)
-    throw InputError("--keep-completed keeps earlier runs and --overwrite replaces them: give one of the two");
+    throw InputError(
+        "--keep-completed keeps earlier runs and --overwrite replaces them: give one of the two");
   std::vector<std::string> taken;
   std::vector<Issue> unkeepable;
   for (Variant &v : vs) {

@@ -14,16 +14,16 @@ void permute(std::vector<T> &v, const std::vector<std::uint32_t> &order, std::ve
 }  // namespace
 
 void ParticleStore::resize(std::size_t n) {
-  for (auto *c : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
-                  &radius, &mass, &inv_mass, &inertia, &inv_inertia})
+  for (auto *c : {&x,  &y,  &z,  &vx, &vy, &vz,     &wx,   &wy,       &wz,      &fx,
+                  &fy, &fz, &tx, &ty, &tz, &radius, &mass, &inv_mass, &inertia, &inv_inertia})
     c->resize(n, 0.0);
   id.resize(n, 0);
   set.resize(n, 0);
   if (has_liquid) liquid.resize(n, 0.0);
 }
 
-void ParticleStore::add(double px, double py, double pz, double r, double density,
-                        std::uint64_t pid, std::int32_t pset) {
+void ParticleStore::add(double px, double py, double pz, double r, double density, std::uint64_t pid,
+                        std::int32_t pset) {
   const std::size_t k = size();
   resize(k + 1);
   x[k] = px;
@@ -41,8 +41,8 @@ void ParticleStore::add(double px, double py, double pz, double r, double densit
 
 void ParticleStore::reorder(const std::vector<std::uint32_t> &order) {
   std::vector<double> tmp;
-  for (auto *c : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
-                  &radius, &mass, &inv_mass, &inertia, &inv_inertia})
+  for (auto *c : {&x,  &y,  &z,  &vx, &vy, &vz,     &wx,   &wy,       &wz,      &fx,
+                  &fy, &fz, &tx, &ty, &tz, &radius, &mass, &inv_mass, &inertia, &inv_inertia})
     permute(*c, order, tmp);
   std::vector<std::uint64_t> tid;
   permute(id, order, tid);

@@ -31,8 +31,8 @@ nlohmann::json Timers::to_json() const {
 void Timers::fill_views(std::vector<wb_stage_timing> &out) const {
   out.resize(entries_.size());
   for (std::size_t k = 0; k < entries_.size(); ++k)
-    out[k] = wb_stage_timing{entries_[k].name.c_str(), entries_[k].calls, entries_[k].items,
-                             entries_[k].seconds};
+    out[k] =
+        wb_stage_timing{entries_[k].name.c_str(), entries_[k].calls, entries_[k].items, entries_[k].seconds};
 }
 
 }  // namespace wetbed

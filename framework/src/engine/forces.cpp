@@ -71,8 +71,8 @@ void Simulation::reset_scratch() {
     s->vw.clear();
     s->vgap.clear();
     s->vfn.clear();
-    for (auto *v : {&s->vfnc, &s->vnx, &s->vny, &s->vnz, &s->vftx, &s->vfty, &s->vftz, &s->vftcx,
-                    &s->vftcy, &s->vftcz})
+    for (auto *v :
+         {&s->vfnc, &s->vnx, &s->vny, &s->vnz, &s->vftx, &s->vfty, &s->vftz, &s->vftcx, &s->vftcy, &s->vftcz})
       v->clear();
     s->vslot.clear();
   }
@@ -202,21 +202,21 @@ void Simulation::diagnose_non_finite() {
     if (!walls_.empty()) pair_pass(true, true);
   }
   for (std::size_t a = 0; a < p_.size(); ++a) {
-    const double v[] = {p_.x[a], p_.y[a], p_.z[a], p_.vx[a], p_.vy[a], p_.vz[a], p_.wx[a],
-                        p_.wy[a], p_.wz[a], p_.fx[a], p_.fy[a], p_.fz[a], p_.tx[a], p_.ty[a], p_.tz[a]};
+    const double v[] = {p_.x[a],  p_.y[a],  p_.z[a],  p_.vx[a], p_.vy[a], p_.vz[a], p_.wx[a], p_.wy[a],
+                        p_.wz[a], p_.fx[a], p_.fy[a], p_.fz[a], p_.tx[a], p_.ty[a], p_.tz[a]};
     for (double q : v) {
       if (!std::isfinite(q)) {
         std::ostringstream m;
         m << "non-finite state at step " << eval_step_ << " (t = " << static_cast<double>(eval_step_) * dt_
-          << " s) in stage integrate: particle id "
-          << p_.id[a] << " at (" << p_.x[a] << ", " << p_.y[a] << ", " << p_.z[a] << ") m, velocity ("
-          << p_.vx[a] << ", " << p_.vy[a] << ", " << p_.vz[a] << ") m/s, force (" << p_.fx[a] << ", "
-          << p_.fy[a] << ", " << p_.fz[a] << ") N";
+          << " s) in stage integrate: particle id " << p_.id[a] << " at (" << p_.x[a] << ", " << p_.y[a]
+          << ", " << p_.z[a] << ") m, velocity (" << p_.vx[a] << ", " << p_.vy[a] << ", " << p_.vz[a]
+          << ") m/s, force (" << p_.fx[a] << ", " << p_.fy[a] << ", " << p_.fz[a] << ") N";
         throw NonFiniteError(m.str());
       }
     }
   }
-  throw NonFiniteError("non-finite values at step " + std::to_string(eval_step_) + " but no stage reproduced them");
+  throw NonFiniteError("non-finite values at step " + std::to_string(eval_step_) +
+                       " but no stage reproduced them");
 }
 
 // Diagnosis after a non-finite state: the first pair whose stage output is not finite.
@@ -227,8 +227,8 @@ void Simulation::check_batch_finite(const ThreadScratch &S, std::size_t k, const
     if (std::isfinite(v)) continue;
     std::ostringstream m;
     m << "non-finite force at step " << eval_step_ << " (t = " << static_cast<double>(eval_step_) * dt_
-      << " s) in stage " << st.name
-      << " (" << st.instance->label() << ") on the pair particle id " << p_.id[S.i[q]] << " - "
+      << " s) in stage " << st.name << " (" << st.instance->label() << ") on the pair particle id "
+      << p_.id[S.i[q]] << " - "
       << (walls ? "wall '" + wall_names_[S.j[q]] + "'" : "particle id " + std::to_string(p_.id[S.j[q]]))
       << ": gap = " << S.gap[q] << " m, vn = " << S.vn[q] << " m/s, fn = " << S.fn[q] << " N, ft = ("
       << S.ftx[q] << ", " << S.fty[q] << ", " << S.ftz[q] << ") N";

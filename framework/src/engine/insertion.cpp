@@ -120,7 +120,8 @@ struct SetInsertion {
     // integer site indices (an accumulated x += sp could lose the last site); the
     // count per axis is floor((extent - d - 2 jitter) / spacing) + 1, as validated
     auto sites = [&](int d) {
-      const double room = g.hi[static_cast<std::size_t>(d)] - g.lo[static_cast<std::size_t>(d)] - 2 * r - 2 * j;
+      const double room =
+          g.hi[static_cast<std::size_t>(d)] - g.lo[static_cast<std::size_t>(d)] - 2 * r - 2 * j;
       return room < 0 ? 0L : static_cast<long>(std::floor(room / sp + 1e-9)) + 1;
     };
     const long nx = sites(0), ny = sites(1), nz = sites(2);
@@ -140,10 +141,10 @@ struct SetInsertion {
           ++placed;
         }
     if (want && placed < want)
-      throw InputError({Issue{where + ".count", std::to_string(want),
-                              "only " + std::to_string(placed) +
-                                  " lattice sites are free in the region at spacing " +
-                                  std::to_string(sp) + " m; lower count, spacing or enlarge the region"}});
+      throw InputError(
+          {Issue{where + ".count", std::to_string(want),
+                 "only " + std::to_string(placed) + " lattice sites are free in the region at spacing " +
+                     std::to_string(sp) + " m; lower count, spacing or enlarge the region"}});
   }
 
   // insert "random_pack": random sequential addition in the region
@@ -171,9 +172,8 @@ struct SetInsertion {
     }
     if (placed < set.count)
       throw InputError({Issue{where + ".count", std::to_string(set.count),
-                              "placed only " + std::to_string(placed) + " of " +
-                                  std::to_string(set.count) + " particles without overlap after " +
-                                  std::to_string(tries) +
+                              "placed only " + std::to_string(placed) + " of " + std::to_string(set.count) +
+                                  " particles without overlap after " + std::to_string(tries) +
                                   " attempts (random packing jams near solids fraction 0.38): "
                                   "enlarge the region, lower the count, or use insert 'lattice'"}});
   }
@@ -181,8 +181,7 @@ struct SetInsertion {
 
 }  // namespace
 
-void insert_particles(const Scene &scene, const std::vector<PlaneWall> &walls,
-                      ParticleStore &p) {
+void insert_particles(const Scene &scene, const std::vector<PlaneWall> &walls, ParticleStore &p) {
   double rmax = 0;
   for (const auto &set : scene.particles) {
     rmax = std::max(rmax, 0.5 * material_of(scene, set.material).diameter);
@@ -194,12 +193,25 @@ void insert_particles(const Scene &scene, const std::vector<PlaneWall> &walls,
   for (std::size_t s = 0; s < scene.particles.size(); ++s) {
     const ParticleSet &set = scene.particles[s];
     const Material &mat = material_of(scene, set.material);
-    SetInsertion ins{set, mat, walls, p, grid, next_id, 0.5 * mat.diameter, static_cast<std::int32_t>(s),
+    SetInsertion ins{set,
+                     mat,
+                     walls,
+                     p,
+                     grid,
+                     next_id,
+                     0.5 * mat.diameter,
+                     static_cast<std::int32_t>(s),
                      "particles[" + std::to_string(s) + "]"};
     switch (set.insert) {
-      case ParticleSet::Insert::List: ins.list(); break;
-      case ParticleSet::Insert::Lattice: ins.lattice(); break;
-      case ParticleSet::Insert::RandomPack: ins.random_pack(); break;
+      case ParticleSet::Insert::List:
+        ins.list();
+        break;
+      case ParticleSet::Insert::Lattice:
+        ins.lattice();
+        break;
+      case ParticleSet::Insert::RandomPack:
+        ins.random_pack();
+        break;
     }
   }
 }

@@ -21,9 +21,23 @@ struct HalfKick {
   double h, gx, gy, gz;
 
   HalfKick(ParticleStore &p, double half_dt, double gravity_x, double gravity_y, double gravity_z)
-      : vx(p.vx.data()), vy(p.vy.data()), vz(p.vz.data()), wx(p.wx.data()), wy(p.wy.data()), wz(p.wz.data()),
-        fx(p.fx.data()), fy(p.fy.data()), fz(p.fz.data()), tx(p.tx.data()), ty(p.ty.data()), tz(p.tz.data()),
-        im(p.inv_mass.data()), ii(p.inv_inertia.data()), h(half_dt), gx(gravity_x), gy(gravity_y),
+      : vx(p.vx.data()),
+        vy(p.vy.data()),
+        vz(p.vz.data()),
+        wx(p.wx.data()),
+        wy(p.wy.data()),
+        wz(p.wz.data()),
+        fx(p.fx.data()),
+        fy(p.fy.data()),
+        fz(p.fz.data()),
+        tx(p.tx.data()),
+        ty(p.ty.data()),
+        tz(p.tz.data()),
+        im(p.inv_mass.data()),
+        ii(p.inv_inertia.data()),
+        h(half_dt),
+        gx(gravity_x),
+        gy(gravity_y),
         gz(gravity_z) {}
 
   [[gnu::always_inline]] void operator()(std::size_t a) const {
@@ -64,7 +78,9 @@ void Simulation::kick_and_drift() {
   const std::size_t r = ref ? 1 : 0;  // stride of the reference columns
   // thread t integrates the particles of pair range t: they stay in its core's cache
   double m2 = 0;
-#pragma omp parallel for schedule(static, 1) num_threads(nthreads_) if (n0 >= kParallelMinParticles) reduction(max : m2)
+#pragma omp parallel for schedule(static, 1) num_threads(nthreads_) if (n0 >= kParallelMinParticles) \
+    reduction(max                                                                                    \
+              : m2)
   for (int t = 0; t < nranges_; ++t) {
     const std::size_t b = ranges_[static_cast<std::size_t>(t)], e = ranges_[static_cast<std::size_t>(t) + 1];
     const HalfKick kick(p_, h, gx_, gy_, gz_);  // the thread's own: its columns stay in registers

@@ -38,8 +38,7 @@ void NeighbourList::bin(const ParticleStore &p) {
   };
   for (std::size_t k = 0; k < n; ++k) {
     const auto c = static_cast<std::uint32_t>(
-        (cell_index(p.z[k], 2) * nc_[1] + cell_index(p.y[k], 1)) * nc_[0] +
-        cell_index(p.x[k], 0));
+        (cell_index(p.z[k], 2) * nc_[1] + cell_index(p.y[k], 1)) * nc_[0] + cell_index(p.x[k], 0));
     cell_of_[k] = c;
     ++cell_start_[c + 1];
   }
@@ -73,16 +72,15 @@ std::vector<std::uint32_t> NeighbourList::cell_order(const ParticleStore &p) {
 namespace {
 // Carries history of row `i_new` from the old rows. Old row = order ? order[i] : i.
 void carry_row(const PairRows &old, std::size_t old_row, const std::uint32_t *old_of_new,
-               const std::uint32_t *cols, std::size_t ncols, double *hist_out,
-               std::size_t stride, bool partner_is_particle) {
+               const std::uint32_t *cols, std::size_t ncols, double *hist_out, std::size_t stride,
+               bool partner_is_particle) {
   if (stride == 0 || old_row + 1 >= old.row.size()) {
     if (stride) std::fill(hist_out, hist_out + ncols * stride, 0.0);
     return;
   }
   const std::uint32_t ob = old.row[old_row], oe = old.row[old_row + 1];
   for (std::size_t c = 0; c < ncols; ++c) {
-    const std::uint32_t want =
-        partner_is_particle && old_of_new ? old_of_new[cols[c]] : cols[c];
+    const std::uint32_t want = partner_is_particle && old_of_new ? old_of_new[cols[c]] : cols[c];
     double *dst = hist_out + c * stride;
     bool found = false;
     for (std::uint32_t q = ob; q < oe; ++q) {
@@ -187,9 +185,10 @@ int NeighbourList::cell_runs(std::uint32_t cell, std::uint32_t *run_b, std::uint
 
 // The partners of rows [b, e): appended to cols / wcols row by row, counts into count_ /
 // wcount_. buf: the thread's scratch for one row's candidates.
-void NeighbourList::scan_rows(const ParticleStore &p, const std::vector<PlaneWall> &walls, const ScanInput &in,
-                              std::size_t b, std::size_t e, std::vector<std::uint32_t> &cols,
-                              std::vector<std::uint32_t> &wcols, std::vector<std::uint32_t> &buf) {
+void NeighbourList::scan_rows(const ParticleStore &p, const std::vector<PlaneWall> &walls,
+                              const ScanInput &in, std::size_t b, std::size_t e,
+                              std::vector<std::uint32_t> &cols, std::vector<std::uint32_t> &wcols,
+                              std::vector<std::uint32_t> &buf) {
   const PairRows &old_pp = old_pp_, &old_pw = old_pw_;
   const std::uint32_t *old_of_new = in.old_of_new;
   const bool keep_bridges = in.keep_bridges;

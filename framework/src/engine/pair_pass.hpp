@@ -20,12 +20,24 @@ namespace engine {
 [[gnu::always_inline]] inline void copy_slots(const double *__restrict from, double *__restrict to,
                                               std::size_t k) {
   switch (k) {
-    case 0: return;
-    case 3: to[0] = from[0]; to[1] = from[1]; to[2] = from[2]; return;
-    case 4: for (int s = 0; s < 4; ++s) to[s] = from[s]; return;  // 3 + a bridge slot
-    case 6: for (int s = 0; s < 6; ++s) to[s] = from[s]; return;
-    case 7: for (int s = 0; s < 7; ++s) to[s] = from[s]; return;
-    default: std::memcpy(to, from, k * sizeof(double));
+    case 0:
+      return;
+    case 3:
+      to[0] = from[0];
+      to[1] = from[1];
+      to[2] = from[2];
+      return;
+    case 4:
+      for (int s = 0; s < 4; ++s) to[s] = from[s];
+      return;  // 3 + a bridge slot
+    case 6:
+      for (int s = 0; s < 6; ++s) to[s] = from[s];
+      return;
+    case 7:
+      for (int s = 0; s < 7; ++s) to[s] = from[s];
+      return;
+    default:
+      std::memcpy(to, from, k * sizeof(double));
   }
 }
 // History of a candidate pair times 1 (in range) or 0 (out of range: it loses its
@@ -249,8 +261,7 @@ class Simulation::PairPass {
         // couple conserves angular momentum exactly. Relative velocity there:
         // v_i - v_j + (l_i w_i + l_j w_j) x n
         const double li = ra + 0.5 * gap, lj = rc + 0.5 * gap;
-        const double sx = li * wx[a] + lj * wx[c], sy = li * wy[a] + lj * wy[c],
-                     sz = li * wz[a] + lj * wz[c];
+        const double sx = li * wx[a] + lj * wx[c], sy = li * wy[a] + lj * wy[c], sz = li * wz[a] + lj * wz[c];
         vrx = vx[a] - vx[c] + (sy * nzq - sz * nyq);
         vry = vy[a] - vy[c] + (sz * nxq - sx * nzq);
         vrz = vz[a] - vz[c] + (sx * nyq - sy * nxq);
@@ -426,7 +437,8 @@ class Simulation::PairPass {
       engine::copy_slots(bhist + q * stride, lhist + static_cast<std::size_t>(bslot[q]) * stride, stride);
     }
     if (missing)
-      throw PluginError("cohesion model " + sim_.stages_[static_cast<std::size_t>(co_stage_)].instance->label() +
+      throw PluginError("cohesion model " +
+                        sim_.stages_[static_cast<std::size_t>(co_stage_)].instance->label() +
                         " wrote no rupture_distance for a pair with a bridge (step " +
                         std::to_string(sim_.eval_step_) + ")");
   }
@@ -454,12 +466,13 @@ class Simulation::PairPass {
     double *__restrict ty = single ? P.ty.data() : S.ty.data();
     double *__restrict tz = single ? P.tz.data() : S.tz.data();
     const std::uint32_t *__restrict bi = S.i.data(), *__restrict bj = S.j.data();
-    const double *__restrict bgap = S.gap.data(), *__restrict bnx = S.nx.data(), *__restrict bny = S.ny.data(),
-                             *__restrict bnz = S.nz.data(), *__restrict bri = S.rad_i.data(),
-                             *__restrict brj = S.rad_j.data(), *__restrict bfn = S.fn.data(),
-                             *__restrict bftx = S.ftx.data(), *__restrict bfty = S.fty.data(),
-                             *__restrict bftz = S.ftz.data(), *__restrict btqx = S.tqx.data(),
-                             *__restrict btqy = S.tqy.data(), *__restrict btqz = S.tqz.data();
+    const double *__restrict bgap = S.gap.data(), *__restrict bnx = S.nx.data(),
+                             *__restrict bny = S.ny.data(), *__restrict bnz = S.nz.data(),
+                             *__restrict bri = S.rad_i.data(), *__restrict brj = S.rad_j.data(),
+                             *__restrict bfn = S.fn.data(), *__restrict bftx = S.ftx.data(),
+                             *__restrict bfty = S.fty.data(), *__restrict bftz = S.ftz.data(),
+                             *__restrict btqx = S.tqx.data(), *__restrict btqy = S.tqy.data(),
+                             *__restrict btqz = S.tqz.data();
     std::size_t lo = lo_, hi = hi_;
     for (std::size_t q = 0; q < k; ++q) {
       const std::uint32_t a = bi[q];
@@ -555,8 +568,8 @@ class Simulation::PairPass {
   const int co_stage_;
   const bool films_, shadow_capture_;
   wb_pair_batch b_{};
-  double stage_time_ = 0;      // seconds in the stages (the rest is the kernel's)
-  std::size_t lo_, hi_ = 0;    // window of particle indices written
+  double stage_time_ = 0;    // seconds in the stages (the rest is the kernel's)
+  std::size_t lo_, hi_ = 0;  // window of particle indices written
 };
 
 }  // namespace wetbed

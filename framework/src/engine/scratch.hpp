@@ -37,8 +37,8 @@ struct BridgeEvent {
 // Per-range batch buffers, force accumulators and stage timings (one range per thread).
 struct Simulation::ThreadScratch {
   std::vector<std::uint32_t> i, j, slot;
-  std::vector<double> gap, nx, ny, nz, vn, vtx, vty, vtz, wrx, wry, wrz, rad_i, rad_j, r_eff,
-      m_eff, hist, fn, ftx, fty, ftz, tqx, tqy, tqz, e_el;
+  std::vector<double> gap, nx, ny, nz, vn, vtx, vty, vtz, wrx, wry, wrz, rad_i, rad_j, r_eff, m_eff, hist, fn,
+      ftx, fty, ftz, tqx, tqy, tqz, e_el;
   // liquid bridges (wet pass only): bridge volume, rupture distance, films, and the
   // cohesion stage's part of fn/ft on sampling steps
   std::vector<double> bv, brd, li, lj, fn0, ftx0, fty0, ftz0;
@@ -56,15 +56,15 @@ struct Simulation::ThreadScratch {
   std::vector<std::uint32_t> vi, vj;
   std::vector<std::uint8_t> vw;
   std::vector<double> vgap, vfn;
-  std::vector<std::uint32_t> vslot;                          // wet
+  std::vector<std::uint32_t> vslot;                                                // wet
   std::vector<double> vfnc, vnx, vny, vnz, vftx, vfty, vftz, vftcx, vftcy, vftcz;  // split
   shadow::PairColumns shadow;  // bridged pairs' inputs, shadow sample steps only
-  std::exception_ptr error;  // exceptions must not leave an OpenMP region
+  std::exception_ptr error;    // exceptions must not leave an OpenMP region
 
   void reserve(std::size_t hist_stride, std::size_t nstages) {
     using engine::kBatch;
     for (auto *v : {&i, &j, &slot}) v->resize(kBatch);
-    for (auto *v : {&gap, &nx, &ny, &nz, &vn, &vtx, &vty, &vtz, &wrx, &wry, &wrz, &rad_i,
+    for (auto *v : {&gap,   &nx,    &ny,    &nz, &vn,  &vtx, &vty, &vtz, &wrx, &wry, &wrz, &rad_i,
                     &rad_j, &r_eff, &m_eff, &fn, &ftx, &fty, &ftz, &tqx, &tqy, &tqz, &e_el})
       v->resize(kBatch);
     for (auto *v : {&bv, &brd, &li, &lj, &fn0, &ftx0, &fty0, &ftz0}) v->resize(kBatch);

@@ -112,8 +112,8 @@ double Simulation::bridge_reach(double range, double rmin, double rmax, double f
     }
     if (!std::isfinite(range))
       throw PluginError("cohesion model " + co.instance->label() +
-                        " returned a non-finite bridge_range for the bridge volume " +
-                        std::to_string(v_pp) + " m^3");
+                        " returned a non-finite bridge_range for the bridge volume " + std::to_string(v_pp) +
+                        " m^3");
   }
   return range;
 }
@@ -129,7 +129,8 @@ void Simulation::build_first_list() {
   for (std::size_t s = 0; s < stages_.size(); ++s) {
     const wb_model_desc &d = stages_[s].instance->desc();
     if (static_cast<int>(s) == cohesion_stage_ && d.bridge_range) continue;  // bridge_reach
-    if (d.interaction_range) range = std::max(range, d.interaction_range(stages_[s].instance->self(), rmax, rmax));
+    if (d.interaction_range)
+      range = std::max(range, d.interaction_range(stages_[s].instance->self(), rmax, rmax));
   }
   contact_range_ = range;
   if (wet_) {

@@ -54,7 +54,8 @@ void PairColumns::clear() {
   i.clear();
   j.clear();
   wall.clear();
-  for (auto *v : {&gap, &nx, &ny, &nz, &vn, &vtx, &vty, &vtz, &rad_i, &rad_j, &r_eff, &m_eff, &volume, &li, &lj})
+  for (auto *v :
+       {&gap, &nx, &ny, &nz, &vn, &vtx, &vty, &vtz, &rad_i, &rad_j, &r_eff, &m_eff, &volume, &li, &lj})
     v->clear();
 }
 
@@ -65,7 +66,8 @@ long bin_of(const std::vector<double> &edges, double x) {
   return std::min(k, static_cast<long>(edges.size()) - 2);  // x == last edge: last bin
 }
 
-Shadow::Shadow(const ShadowScene &s, const ModelInstance *driving_cohesion, const wb_host *host, Timers &timers)
+Shadow::Shadow(const ShadowScene &s, const ModelInstance *driving_cohesion, const wb_host *host,
+               Timers &timers)
     : s_(s), driving_cohesion_(driving_cohesion), timers_(timers) {
   timer_ = timers_.add("shadow");
   auto build = [&](const std::vector<ModelChoice> &choices, std::size_t nbins) {
@@ -82,7 +84,8 @@ Shadow::Shadow(const ShadowScene &s, const ModelInstance *driving_cohesion, cons
   drag_ = build(s.drag, (s.eps.edges.size() - 1) * (s.re.edges.size() - 1));
   cohesion_ = build(s.cohesion, (s.gap.edges.size() - 1) * (s.volume.edges.size() - 1));
   if (!cohesion_.empty() && !driving_cohesion_)
-    throw InputError({Issue{"effects.shadow.cohesion", "", "shadow bridge laws need a driving one (effects.cohesion)"}});
+    throw InputError(
+        {Issue{"effects.shadow.cohesion", "", "shadow bridge laws need a driving one (effects.cohesion)"}});
   next_drag_ = next_cohesion_ = s.start;
 }
 
@@ -165,8 +168,8 @@ void Shadow::evaluate_pairs(const ModelInstance &m, wb_pair_batch &b, Forces &f)
       if (!std::isfinite(v)) {
         std::ostringstream msg;
         msg << "cohesion model " << m.label() << " (shadow pass) returned a non-finite force on the "
-            << (b.is_wall ? "wall" : "particle") << " pair (" << b.i[q] << ", " << b.j[q] << "): gap " << b.gap[q]
-            << " m, bridge volume " << b.bridge_volume[q] << " m^3";
+            << (b.is_wall ? "wall" : "particle") << " pair (" << b.i[q] << ", " << b.j[q] << "): gap "
+            << b.gap[q] << " m, bridge volume " << b.bridge_volume[q] << " m^3";
         throw NonFiniteError(msg.str());
       }
     }
@@ -177,8 +180,8 @@ void Shadow::evaluate_pairs(const ModelInstance &m, wb_pair_batch &b, Forces &f)
   b.vtz = vtz;
 }
 
-void Shadow::sample_cohesion(std::span<const PairColumns *const> ranges, double dt, const double *wall_friction,
-                             double t) {
+void Shadow::sample_cohesion(std::span<const PairColumns *const> ranges, double dt,
+                             const double *wall_friction, double t) {
   std::size_t total = 0;
   for (const PairColumns *c : ranges) total += c->size();
   ScopedTimer tm(timers_, timer_, total);
@@ -236,7 +239,8 @@ void Shadow::sample_cohesion(std::span<const PairColumns *const> ranges, double 
             bin.lub_t_shadow += fs_.lub_t[q];
           };
           accumulate(mo.total);
-          const long g = bin_of(s_.gap.edges, c.gap[p] / R), v = bin_of(s_.volume.edges, c.volume[p] / (R * R * R));
+          const long g = bin_of(s_.gap.edges, c.gap[p] / R),
+                     v = bin_of(s_.volume.edges, c.volume[p] / (R * R * R));
           if (g < 0 || v < 0) {
             mo.outside += 1;
             continue;
@@ -282,8 +286,8 @@ void Shadow::write(OutputDir &out) const {
         csv += num(s_.gap.edges[g]) + "," + num(s_.gap.edges[g + 1]) + "," + num(s_.volume.edges[v]) + "," +
                num(s_.volume.edges[v + 1]) + "," + num(b.samples) + "," + num(mean_ratio(b)) + "," +
                num(std_ratio(b)) + "," + num(sum_ratio(b.sum_shadow, b.sum_driving)) + "," +
-               num(b.sum_driving / b.samples) + "," + num(b.sum_shadow / b.samples) + "," + num(b.beyond_rupture) +
-               "," + num(sum_ratio(b.lub_n_shadow, b.lub_n_driving)) + "," +
+               num(b.sum_driving / b.samples) + "," + num(b.sum_shadow / b.samples) + "," +
+               num(b.beyond_rupture) + "," + num(sum_ratio(b.lub_n_shadow, b.lub_n_driving)) + "," +
                num(sum_ratio(b.lub_t_shadow, b.lub_t_driving)) + "\n";
       }
     out.write("shadow_cohesion_" + m.name + ".csv", csv);
@@ -352,7 +356,8 @@ void Shadow::load_state(const std::string &bytes) {
       const std::string name = r.str();
       if (name != m.name) r.fail("shadow model '" + name + "' where the scene has '" + m.name + "'");
       std::vector<Bin> bins = r.vec<Bin>();
-      if (bins.size() != m.bins.size()) r.fail("other bins than the scene's for shadow model '" + m.name + "'");
+      if (bins.size() != m.bins.size())
+        r.fail("other bins than the scene's for shadow model '" + m.name + "'");
       m.bins = std::move(bins);
       m.total = r.pod<Bin>();
       m.outside = r.pod<double>();

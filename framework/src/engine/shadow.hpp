@@ -102,7 +102,8 @@ class Shadow final : public coupling::BatchObserver {
   void drag_sampled(double t, double dt);
   // bridges: the captured pairs of every range, in range order; dt the DEM step;
   // wall_friction the wall batches' per-wall friction (wb_pair_batch)
-  void sample_cohesion(std::span<const PairColumns *const> ranges, double dt, const double *wall_friction, double t);
+  void sample_cohesion(std::span<const PairColumns *const> ranges, double dt, const double *wall_friction,
+                       double t);
 
   // shadow_drag_<model>.csv and shadow_cohesion_<model>.csv (atomic writes)
   void write(OutputDir &out) const;
@@ -124,7 +125,7 @@ class Shadow final : public coupling::BatchObserver {
     std::unique_ptr<ModelInstance> instance;
     std::vector<Bin> bins;
     Bin total;
-    double outside = 0;    // samples outside the bins (in the totals)
+    double outside = 0;  // samples outside the bins (in the totals)
   };
   struct Forces {  // per pair of one chunk
     std::vector<double> cap, lub_n, lub_t, rupture;
@@ -139,7 +140,7 @@ class Shadow final : public coupling::BatchObserver {
   std::vector<Model> drag_, cohesion_;
   double next_drag_ = 0, next_cohesion_ = 0;
   std::uint64_t drag_samples_ = 0, cohesion_samples_ = 0;  // sample times taken
-  std::vector<double> fhat_;  // scratch
+  std::vector<double> fhat_;                               // scratch
   std::vector<double> zeros_, fn_, ftx_, fty_, ftz_, tqx_, tqy_, tqz_, rd_, hist_;
   Forces fd_, fs_;
 };

@@ -44,7 +44,8 @@ Simulation::Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt
   if (scene.fluid) coupling_ = std::make_unique<coupling::Coupling>(scene, host, timers_, dt_);
   if (scene.shadow)
     shadow_ = std::make_unique<shadow::Shadow>(
-        *scene.shadow, cohesion_stage_ >= 0 ? stages_[static_cast<std::size_t>(cohesion_stage_)].instance.get() : nullptr,
+        *scene.shadow,
+        cohesion_stage_ >= 0 ? stages_[static_cast<std::size_t>(cohesion_stage_)].instance.get() : nullptr,
         host, timers_);
   check_time_step();  // after the coupling: its time scales are limits too
   compute_forces();
@@ -63,8 +64,7 @@ void Simulation::step() {
   kick_and_drift();
   rebuild_if_needed();
   // a bed that never rebuilds (settled) still gets ranges balanced by its pairs in range
-  if (nranges_ > 1 && step_ % kRebalanceEvery == 1)
-    ranges_ = nl_.balanced_ranges(nranges_, &row_active_);
+  if (nranges_ > 1 && step_ % kRebalanceEvery == 1) ranges_ = nl_.balanced_ranges(nranges_, &row_active_);
   compute_forces();
   // before the kick uses them: a diagnosis then re-runs the stages on the very inputs
   // that produced the bad value
@@ -78,7 +78,7 @@ void Simulation::step() {
 nlohmann::json Simulation::run() {
   // a resumed run continues the clock, the counts and the schedules of the checkpoint
   const auto t0 = Timers::clock::now() - std::chrono::duration_cast<Timers::clock::duration>(
-                                              std::chrono::duration<double>(wall_seconds_));
+                                             std::chrono::duration<double>(wall_seconds_));
   if (!resumed_) n_initial_ = p_.size();
   const std::size_t n_initial = n_initial_;
   const auto nsteps = static_cast<std::uint64_t>(std::llround(scene_.end / dt_));
@@ -98,10 +98,12 @@ nlohmann::json Simulation::run() {
       last_progress = Timers::clock::now();
       const double rate = static_cast<double>(step_) / wall_seconds_;
       const double eta = static_cast<double>(nsteps - step_) / std::max(rate, 1e-30);
-      std::fprintf(stderr, "\r  t = %.4f / %.4f s   step %llu   %.0f steps/s   %.2f M particle-steps/s   ETA %02d:%02d:%02d ",
-                   time_, scene_.end, static_cast<unsigned long long>(step_), rate,
-                   particle_steps / wall_seconds_ * 1e-6, static_cast<int>(eta / 3600),
-                   static_cast<int>(eta / 60) % 60, static_cast<int>(eta) % 60);
+      std::fprintf(
+          stderr,
+          "\r  t = %.4f / %.4f s   step %llu   %.0f steps/s   %.2f M particle-steps/s   ETA %02d:%02d:%02d ",
+          time_, scene_.end, static_cast<unsigned long long>(step_), rate,
+          particle_steps / wall_seconds_ * 1e-6, static_cast<int>(eta / 3600),
+          static_cast<int>(eta / 60) % 60, static_cast<int>(eta) % 60);
       std::fflush(stderr);
     }
     if (out_ && seconds_since(last_flush_) > 10.0) {
@@ -136,16 +138,16 @@ nlohmann::json Simulation::run() {
   if (wet_) {
     const LiquidTotals lt = liquid_totals();
     const double total = lt.films + lt.bridges + lt.removed;
-    s["liquid"] = {{"initial", lt.initial},
-                   {"films", lt.films},
-                   {"bridges", lt.bridges},
-                   {"removed", lt.removed},
-                   {"relative_conservation_error",
-                    lt.initial > 0 ? std::abs(total - lt.initial) / lt.initial : 0.0},
-                   {"bridges_particle_particle", lt.bridges_pp},
-                   {"bridges_particle_wall", lt.bridges_pw},
-                   {"bridges_formed", bridges_formed_},
-                   {"bridges_ruptured", bridges_ruptured_}};
+    s["liquid"] = {
+        {"initial", lt.initial},
+        {"films", lt.films},
+        {"bridges", lt.bridges},
+        {"removed", lt.removed},
+        {"relative_conservation_error", lt.initial > 0 ? std::abs(total - lt.initial) / lt.initial : 0.0},
+        {"bridges_particle_particle", lt.bridges_pp},
+        {"bridges_particle_wall", lt.bridges_pw},
+        {"bridges_formed", bridges_formed_},
+        {"bridges_ruptured", bridges_ruptured_}};
   }
   s["time_step"] = dt_report_;
   if (coupling_) s["fluid"] = coupling_->summary();

@@ -44,10 +44,13 @@ void load_model(const ckpt::Sections &s, const std::string &key, const ModelInst
   const auto &d = m.desc();
   const std::string *b = s.find(model_section(key));
   if (!d.set_state) {
-    if (b) throw ckpt::CheckpointError(key + " (" + m.label() + ") keeps no state, but the checkpoint holds some for it");
+    if (b)
+      throw ckpt::CheckpointError(key + " (" + m.label() +
+                                  ") keeps no state, but the checkpoint holds some for it");
     return;
   }
-  if (!b) throw ckpt::CheckpointError(key + " (" + m.label() + ") has state, but the checkpoint holds none for it");
+  if (!b)
+    throw ckpt::CheckpointError(key + " (" + m.label() + ") has state, but the checkpoint holds none for it");
   wb_error err{};
   if (d.set_state(m.self(), b->data(), b->size(), &err) != 0)
     throw ckpt::CheckpointError(key + " (" + m.label() + ") refused its saved state: " + err.message);
@@ -157,8 +160,8 @@ void Simulation::load_state(const ckpt::Sections &s) {
   {
     ckpt::Reader r(s.at("kernel"), "kernel");
     for (std::uint64_t *v : {&step_, &eval_step_, &last_sort_, &removed_}) *v = r.pod<std::uint64_t>();
-    for (double *v : {&time_, &work_external_, &elastic_energy_, &max_disp2_, &wall_seconds_, &particle_steps_,
-                      &next_checkpoint_})
+    for (double *v : {&time_, &work_external_, &elastic_energy_, &max_disp2_, &wall_seconds_,
+                      &particle_steps_, &next_checkpoint_})
       *v = r.pod<double>();
     n_initial_ = static_cast<std::size_t>(r.pod<std::uint64_t>());
     const int saved_ranges = r.pod<std::int32_t>();
@@ -169,9 +172,10 @@ void Simulation::load_state(const ckpt::Sections &s) {
       ranges_ = std::move(ranges);
     } else {
       // another thread count: the forces are summed in another order from here on
-      spdlog::warn("resuming with {} thread range(s) where the checkpoint had {}: the result agrees "
-                   "to round-off, not bitwise, with an uninterrupted run",
-                   nranges_, saved_ranges);
+      spdlog::warn(
+          "resuming with {} thread range(s) where the checkpoint had {}: the result agrees "
+          "to round-off, not bitwise, with an uninterrupted run",
+          nranges_, saved_ranges);
       ranges_ = nl_.balanced_ranges(nranges_, &row_active_);
     }
     if (ranges_.size() != static_cast<std::size_t>(nranges_) + 1 || ranges_.back() != p_.size())
@@ -193,14 +197,17 @@ void Simulation::load_state(const ckpt::Sections &s) {
       e.calls = r.pod<std::uint64_t>();
       e.items = r.pod<std::uint64_t>();
       e.seconds = r.pod<double>();
-      if (e.name != timers_.entries()[t].name) r.fail("timer '" + e.name + "' where '" + timers_.entries()[t].name + "' was expected");
+      if (e.name != timers_.entries()[t].name)
+        r.fail("timer '" + e.name + "' where '" + timers_.entries()[t].name + "' was expected");
       timers_.restore(static_cast<int>(t), e);
     }
     r.expect_done();
   }
   // a section of a subsystem this scene does not have (or the reverse) is another run's
-  if (static_cast<bool>(s.find("liquid")) != wet_ || static_cast<bool>(s.find("fluid")) != static_cast<bool>(coupling_))
-    throw ckpt::CheckpointError("the checkpoint's liquid/fluid sections do not match this scene's effects.cohesion/fluid");
+  if (static_cast<bool>(s.find("liquid")) != wet_ ||
+      static_cast<bool>(s.find("fluid")) != static_cast<bool>(coupling_))
+    throw ckpt::CheckpointError(
+        "the checkpoint's liquid/fluid sections do not match this scene's effects.cohesion/fluid");
   if (wet_) {
     ckpt::Reader r(s.at("liquid"), "liquid");
     liquid_initial_ = r.pod<double>();

@@ -42,8 +42,12 @@ nlohmann::json coupling_limits(const Scene &scene, const coupling::Coupling &c, 
   nlohmann::json limits = nlohmann::json::array();
   auto add = [&](const char *model, double time_scale, double steps, const std::string &rule) {
     if (!(time_scale > 0) || !std::isfinite(time_scale)) return;
-    limits.push_back({{"stage", "fluid"}, {"model", model}, {"time_scale", time_scale}, {"steps_wanted", steps},
-                      {"dt_limit", time_scale / steps}, {"rule", rule}});
+    limits.push_back({{"stage", "fluid"},
+                      {"model", model},
+                      {"time_scale", time_scale},
+                      {"steps_wanted", steps},
+                      {"dt_limit", time_scale / steps},
+                      {"rule", rule}});
   };
   const double cfl = detail::fluid_cfl(f, dt), every = static_cast<double>(f.every);
   // time scale: the time the fastest gas takes to cross the smallest cell
@@ -85,8 +89,11 @@ void Simulation::check_time_step() {
       const double ts = d.time_scale(st.instance->self(), mmin, rmin, &steps);
       if (!(ts > 0) || !std::isfinite(ts)) continue;
       const double lim = ts / std::max(steps, 1.0);
-      limits.push_back({{"stage", st.name}, {"model", st.instance->label()}, {"time_scale", ts},
-                        {"steps_wanted", steps}, {"dt_limit", lim}});
+      limits.push_back({{"stage", st.name},
+                        {"model", st.instance->label()},
+                        {"time_scale", ts},
+                        {"steps_wanted", steps},
+                        {"dt_limit", lim}});
     }
   }
   if (coupling_)
@@ -104,9 +111,9 @@ void Simulation::check_time_step() {
     dt_report_["limited_by"] = who;
     dt_report_["within_limit"] = dt_ <= lim;
     std::ostringstream m;
-    m << "time step " << dt_ << " s exceeds the step limit " << lim << " s of " << who
-      << " (time scale " << (*best)["time_scale"].get<double>() << " s / "
-      << (*best)["steps_wanted"].get<double>() << " steps) by " << dt_ / lim << "x";
+    m << "time step " << dt_ << " s exceeds the step limit " << lim << " s of " << who << " (time scale "
+      << (*best)["time_scale"].get<double>() << " s / " << (*best)["steps_wanted"].get<double>()
+      << " steps) by " << dt_ / lim << "x";
     if (best->contains("rule")) m << " [" << (*best)["rule"].get<std::string>() << "]";
     if (dt_ <= lim) {
       spdlog::info("time step {:.3g} s = {:.3f} of the limit {:.3g} s ({})", dt_, dt_ / lim, lim, who);

@@ -31,9 +31,13 @@ void permute(V &v, const std::vector<std::uint32_t> &order) {
 
 // ---- Exchange -------------------------------------------------------------------------
 Exchange::Exchange(const FluidScene &f, const ModelChoice &drag, const wb_host *host, Timers &timers)
-    : f_(f), g_(Grid::of(f.gas)), kernel_(g_, f.scheme, f.smoothing, f.smoothing_width),
+    : f_(f),
+      g_(Grid::of(f.gas)),
+      kernel_(g_, f.scheme, f.smoothing, f.smoothing_width),
       drag_(std::make_unique<ModelInstance>(*drag.model, drag.params, host)),
-      rho_g_(f.gas.density), mu_g_(f.gas.viscosity), timers_(timers) {
+      rho_g_(f.gas.density),
+      mu_g_(f.gas.viscosity),
+      timers_(timers) {
   t_void_ = timers_.add("void_fraction");
   t_interp_ = timers_.add("coupling.interpolate");
   t_drag_ = timers_.add("drag");
@@ -73,7 +77,8 @@ std::span<const double> Exchange::void_fraction(const ParticleStore &p) {
   if (removed > 0) {  // the solid volume only when the guard acted (a serial sum: its order is kept)
     double total = 0;
     for (std::size_t a = 0; a < n; ++a) total += vol[a];
-    if (total > 0) guards_.eps_volume_max_fraction = std::max(guards_.eps_volume_max_fraction, removed / total);
+    if (total > 0)
+      guards_.eps_volume_max_fraction = std::max(guards_.eps_volume_max_fraction, removed / total);
   }
   eps_p_.resize(n);
   kernel_.interpolate(eps_c_, eps_p_);
@@ -149,7 +154,8 @@ void Exchange::closure(const ParticleStore &p, double dt_gas) {
 
 // Fills the slice [b0, b0 + m) of the batch buffers (sized for every particle, so that
 // batches can run concurrently) and calls the driving closure on it.
-wb_particle_batch Exchange::driving_batch(const ParticleStore &p, std::size_t b0, std::size_t m, double dt_gas) {
+wb_particle_batch Exchange::driving_batch(const ParticleStore &p, std::size_t b0, std::size_t m,
+                                          double dt_gas) {
   for (std::size_t a = b0; a < b0 + m; ++a) {
     const double wx = ux_p_[a] - p.vx[a], wy = uy_p_[a] - p.vy[a], wz = uz_p_[a] - p.vz[a];
     const double w = std::sqrt(wx * wx + wy * wy + wz * wz);
@@ -251,7 +257,8 @@ void Exchange::exchange(const ParticleStore &p, const GasFields &before, double 
     for (double &x : out[k]) x /= vc;
   if (!f_.semi_implicit) {  // the drag is final now: the gas state before the advance
     for (std::size_t a = 0; a < n; ++a) {
-      const double bx = model_b ? -vol_[a] * rho_g_ * gr[0] : 0.0, by = model_b ? -vol_[a] * rho_g_ * gr[1] : 0.0,
+      const double bx = model_b ? -vol_[a] * rho_g_ * gr[0] : 0.0,
+                   by = model_b ? -vol_[a] * rho_g_ * gr[1] : 0.0,
                    bz = model_b ? -vol_[a] * rho_g_ * gr[2] : 0.0;
       dfx_[a] = coef_[a] * (ux_p_[a] - p.vx[a]) + bx;
       dfy_[a] = coef_[a] * (uy_p_[a] - p.vy[a]) + by;
@@ -295,7 +302,8 @@ void Exchange::forces(const ParticleStore &p, const GasFields &after) {
   if (!f_.semi_implicit) return;
   const auto &gr = f_.gas.gravity;
   for (std::size_t a = 0; a < n; ++a) {
-    const double bx = model_b ? -vol_[a] * rho_g_ * gr[0] : 0.0, by = model_b ? -vol_[a] * rho_g_ * gr[1] : 0.0,
+    const double bx = model_b ? -vol_[a] * rho_g_ * gr[0] : 0.0,
+                 by = model_b ? -vol_[a] * rho_g_ * gr[1] : 0.0,
                  bz = model_b ? -vol_[a] * rho_g_ * gr[2] : 0.0;
     dfx_[a] = coef_[a] * (ux_p_[a] - p.vx[a]) + bx;
     dfy_[a] = coef_[a] * (uy_p_[a] - p.vy[a]) + by;
@@ -323,7 +331,10 @@ void Exchange::add_forces(ParticleStore &p) const {
 
 // ---- Coupling -------------------------------------------------------------------------
 Coupling::Coupling(const Scene &scene, const wb_host *host, Timers &timers, double dt)
-    : f_(*scene.fluid), every_(scene.fluid->every), dt_gas_(dt * scene.fluid->every), timers_(timers),
+    : f_(*scene.fluid),
+      every_(scene.fluid->every),
+      dt_gas_(dt * scene.fluid->every),
+      timers_(timers),
       solver_(std::make_unique<gas::GasSolver>(scene.fluid->gas)),
       ex_(*scene.fluid, *scene.drag, host, timers) {
   t_solve_ = timers_.add("gas.solve");
@@ -364,14 +375,17 @@ void Coupling::check_interval(const Scene &scene) {
   interval_report_["gas_relaxation_time"] = tau_g;
   interval_report_["at"] = {{"eps", eps}, {"slip", w}, {"re", re}, {"diameter", dmin}};
   if (dt_gas_ > f_.max_drag_relaxation * tau_p)
-    spdlog::warn("fluid.every = {}: the gas step {:.3g} s exceeds {} x the particle relaxation time {:.3g} s at eps {}, "
-                 "slip {:.3g} m/s: the max_drag_relaxation guard will clip the drag (counted in summary.json)",
-                 every_, dt_gas_, f_.max_drag_relaxation, tau_p, eps, w);
+    spdlog::warn(
+        "fluid.every = {}: the gas step {:.3g} s exceeds {} x the particle relaxation time {:.3g} s at eps "
+        "{}, "
+        "slip {:.3g} m/s: the max_drag_relaxation guard will clip the drag (counted in summary.json)",
+        every_, dt_gas_, f_.max_drag_relaxation, tau_p, eps, w);
   if (!f_.semi_implicit && dt_gas_ > tau_g)
-    spdlog::warn("fluid.every = {} with explicit coupling: the gas step {:.3g} s exceeds the gas relaxation time "
-                 "{:.3g} s of a packed bed (rho_g eps V_p / (phi K)); the explicit exchange is unstable there: use "
-                 "\"coupling\": \"semi_implicit\" or every <= {}",
-                 every_, dt_gas_, tau_g, std::max(1, static_cast<int>(tau_g / (dt_gas_ / every_))));
+    spdlog::warn(
+        "fluid.every = {} with explicit coupling: the gas step {:.3g} s exceeds the gas relaxation time "
+        "{:.3g} s of a packed bed (rho_g eps V_p / (phi K)); the explicit exchange is unstable there: use "
+        "\"coupling\": \"semi_implicit\" or every <= {}",
+        every_, dt_gas_, tau_g, std::max(1, static_cast<int>(tau_g / (dt_gas_ / every_))));
 }
 
 void Coupling::update(const ParticleStore &p, std::uint64_t step, BatchObserver *shadow) {
@@ -403,8 +417,10 @@ void Coupling::update(const ParticleStore &p, std::uint64_t step, BatchObserver 
   cfl_max_ = std::max(cfl_max_, r.cfl);
   if (r.cfl > 1 && !cfl_warned_) {
     cfl_warned_ = true;
-    spdlog::warn("gas CFL {:.3g} > 1 at DEM step {} (every = {}): the convection loses accuracy; "
-                 "a smaller fluid.every or time.dt restores it", r.cfl, step, every_);
+    spdlog::warn(
+        "gas CFL {:.3g} > 1 at DEM step {} (every = {}): the convection loses accuracy; "
+        "a smaller fluid.every or time.dt restores it",
+        r.cfl, step, every_);
   }
 }
 
@@ -441,21 +457,24 @@ nlohmann::json Coupling::summary() const {
   nlohmann::json s;
   s["gas_steps"] = gas_steps_;
   s["drag_model"] = ex_.drag_label();
-  s["pressure_iterations_mean"] = gas_steps_ ? static_cast<double>(iterations_total_) / static_cast<double>(gas_steps_) : 0.0;
+  s["pressure_iterations_mean"] =
+      gas_steps_ ? static_cast<double>(iterations_total_) / static_cast<double>(gas_steps_) : 0.0;
   s["pressure_iterations_max"] = iterations_max_;
   s["pressure_residual_max"] = residual_max_;
   s["divergence_max"] = divergence_max_;
   s["cfl_max"] = cfl_max_;
   s["interval"] = interval_report_;
   s["kernel_weights"] = ex_.kernel().entries();
-  s["guards"] = {{"min_eps", {{"value", f_.min_eps},
-                              {"cells_raised", gc.eps_cells_raised},
-                              {"solid_volume_removed_m3", gc.eps_volume_removed},
-                              {"max_share_of_solid_volume", gc.eps_volume_max_fraction}}},
-                 {"max_drag_relaxation", {{"value", f_.max_drag_relaxation},
-                                          {"particles_clipped", gc.drag_clipped},
-                                          {"drag_removed_N", gc.drag_force_removed},
-                                          {"max_share_removed", gc.drag_max_fraction}}}};
+  s["guards"] = {{"min_eps",
+                  {{"value", f_.min_eps},
+                   {"cells_raised", gc.eps_cells_raised},
+                   {"solid_volume_removed_m3", gc.eps_volume_removed},
+                   {"max_share_of_solid_volume", gc.eps_volume_max_fraction}}},
+                 {"max_drag_relaxation",
+                  {{"value", f_.max_drag_relaxation},
+                   {"particles_clipped", gc.drag_clipped},
+                   {"drag_removed_N", gc.drag_force_removed},
+                   {"max_share_removed", gc.drag_max_fraction}}}};
   return s;
 }
 

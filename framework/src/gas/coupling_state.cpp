@@ -16,7 +16,8 @@ namespace wetbed::coupling {
 
 void Exchange::save_state(ckpt::Writer &w) const {
   // the same per-particle list that reorder() keeps in step with the particle store
-  for (const auto *v : {&eps_p_, &ux_p_, &uy_p_, &uz_p_, &coef_, &dfx_, &dfy_, &dfz_, &pfx_, &pfy_, &pfz_, &vol_})
+  for (const auto *v :
+       {&eps_p_, &ux_p_, &uy_p_, &uz_p_, &coef_, &dfx_, &dfy_, &dfz_, &pfx_, &pfy_, &pfz_, &vol_})
     w.vec(*v);
   for (const auto *v : {&solid_, &eps_c_, &k_, &sx_, &sy_, &sz_}) w.vec(*v);
   w.pod(guards_);
@@ -26,7 +27,8 @@ void Exchange::load_state(ckpt::Reader &r, std::size_t particles) {
   for (auto *v : {&eps_p_, &ux_p_, &uy_p_, &uz_p_, &coef_, &dfx_, &dfy_, &dfz_, &pfx_, &pfy_, &pfz_, &vol_}) {
     *v = r.vec<double>();
     // empty before the first gas step, one value per particle after it
-    if (!v->empty() && v->size() != particles) r.fail("a per-particle coupling array does not match the particles");
+    if (!v->empty() && v->size() != particles)
+      r.fail("a per-particle coupling array does not match the particles");
   }
   for (auto *v : {&solid_, &eps_c_, &k_, &sx_, &sy_, &sz_}) {
     *v = r.vec<double>();

@@ -33,10 +33,14 @@ std::string bracket(std::size_t i) {
 
 std::string kind_name(FaceKind k) {
   switch (k) {
-    case FaceKind::no_slip: return "no_slip";
-    case FaceKind::free_slip: return "free_slip";
-    case FaceKind::pressure_outlet: return "pressure_outlet";
-    case FaceKind::velocity_inlet: return "velocity_inlet";
+    case FaceKind::no_slip:
+      return "no_slip";
+    case FaceKind::free_slip:
+      return "free_slip";
+    case FaceKind::pressure_outlet:
+      return "pressure_outlet";
+    case FaceKind::velocity_inlet:
+      return "velocity_inlet";
   }
   return "?";
 }
@@ -58,15 +62,20 @@ std::vector<Issue> validate(const GasSettings &s) {
       add("cells" + ax, std::to_string(s.cells[std::size_t(a)]), "must be an integer >= 1");
     if (!(std::isfinite(s.lo[std::size_t(a)]) && std::isfinite(s.hi[std::size_t(a)]) &&
           s.hi[std::size_t(a)] > s.lo[std::size_t(a)]))
-      add("hi" + ax, num(s.hi[std::size_t(a)]), "must be finite and > lo" + ax + " = " + num(s.lo[std::size_t(a)]));
-    if (!std::isfinite(s.gravity[std::size_t(a)])) add("gravity" + ax, num(s.gravity[std::size_t(a)]), "must be finite");
+      add("hi" + ax, num(s.hi[std::size_t(a)]),
+          "must be finite and > lo" + ax + " = " + num(s.lo[std::size_t(a)]));
+    if (!std::isfinite(s.gravity[std::size_t(a)]))
+      add("gravity" + ax, num(s.gravity[std::size_t(a)]), "must be finite");
   }
   if (!(std::isfinite(s.density) && s.density > 0)) add("density", num(s.density), "must be > 0 (kg/m^3)");
-  if (!(std::isfinite(s.viscosity) && s.viscosity >= 0)) add("viscosity", num(s.viscosity), "must be >= 0 (Pa s)");
+  if (!(std::isfinite(s.viscosity) && s.viscosity >= 0))
+    add("viscosity", num(s.viscosity), "must be >= 0 (Pa s)");
   if (s.model != 'A' && s.model != 'B')
-    add("model", std::string(1, s.model), "allowed: \"A\" (Anderson-Jackson model A: -eps grad p on the gas) or \"B\" (-grad p)");
+    add("model", std::string(1, s.model),
+        "allowed: \"A\" (Anderson-Jackson model A: -eps grad p on the gas) or \"B\" (-grad p)");
   if (s.linear_solver != "cg" && s.linear_solver != "bicgstab")
-    add("linear_solver", "\"" + s.linear_solver + "\"", "allowed: \"cg\" (CG, lagged Cholesky preconditioner) or \"bicgstab\" (BiCGSTAB, ILUT)");
+    add("linear_solver", "\"" + s.linear_solver + "\"",
+        "allowed: \"cg\" (CG, lagged Cholesky preconditioner) or \"bicgstab\" (BiCGSTAB, ILUT)");
   if (!(s.tolerance > 0 && s.tolerance < 1)) add("tolerance", num(s.tolerance), "must be in (0, 1)");
   if (s.max_iterations < 1) add("max_iterations", std::to_string(s.max_iterations), "must be >= 1");
   if (!(s.momentum_tolerance > 0 && s.momentum_tolerance < 1))
@@ -96,7 +105,8 @@ std::vector<Issue> validate(const GasSettings &s) {
     }
     if (bc.patches.empty()) add(fp + ".patches", "[]", "a velocity_inlet face needs at least one patch");
     if (bc.rest != FaceKind::no_slip && bc.rest != FaceKind::free_slip)
-      add(fp + ".rest", "\"" + kind_name(bc.rest) + "\"", "allowed: \"no_slip\" or \"free_slip\" (the part of the face no patch covers)");
+      add(fp + ".rest", "\"" + kind_name(bc.rest) + "\"",
+          "allowed: \"no_slip\" or \"free_slip\" (the part of the face no patch covers)");
     int t[2], m = 0;
     for (int b = 0; b < 3; ++b)
       if (b != axis) t[m++] = b;
@@ -107,13 +117,15 @@ std::vector<Issue> validate(const GasSettings &s) {
         add(pp + ".velocity", num(pa.velocity), "must be finite and >= 0 (m/s into the domain)");
       for (std::size_t r = 0; r < pa.ramp.size(); ++r) {
         const auto &pt = pa.ramp[r];
-        if (!(std::isfinite(pt[0]) && std::isfinite(pt[1]) && pt[1] >= 0 && (r == 0 || pt[0] > pa.ramp[r - 1][0]))) {
+        if (!(std::isfinite(pt[0]) && std::isfinite(pt[1]) && pt[1] >= 0 &&
+              (r == 0 || pt[0] > pa.ramp[r - 1][0]))) {
           std::string point = "[";  // built by appending: GCC 12's -Wrestrict misfires on "[" + string
           point += num(pt[0]);
           point += ", ";
           point += num(pt[1]);
           point += "]";
-          add(pp + ".ramp" + bracket(r), point, "needs a finite time after the previous point's and a finite velocity >= 0");
+          add(pp + ".ramp" + bracket(r), point,
+              "needs a finite time after the previous point's and a finite velocity >= 0");
         }
       }
       double area = 1;
@@ -127,13 +139,17 @@ std::vector<Issue> validate(const GasSettings &s) {
       if (!(area > 0)) add(pp, "", "the patch does not overlap the face");
       for (std::size_t k = 0; k < i; ++k) {
         const InletPatch &pb = bc.patches[k];
-        if (overlap(pa.lo[0], pa.hi[0], pb.lo[0], pb.hi[0]) * overlap(pa.lo[1], pa.hi[1], pb.lo[1], pb.hi[1]) > 0)
+        if (overlap(pa.lo[0], pa.hi[0], pb.lo[0], pb.hi[0]) *
+                overlap(pa.lo[1], pa.hi[1], pb.lo[1], pb.hi[1]) >
+            0)
           add(pp, "", "overlaps patch " + bracket(k) + ": patches must not overlap");
       }
     }
   }
   if (!outlet)
-    add("faces", "", "at least one face must be a pressure_outlet (the incompressible gas needs somewhere for d(eps)/dt and the inflow to go)");
+    add("faces", "",
+        "at least one face must be a pressure_outlet (the incompressible gas needs somewhere for d(eps)/dt "
+        "and the inflow to go)");
   return out;
 }
 
@@ -164,10 +180,17 @@ GasSolver::Impl::Impl(const GasSettings &settings) : s(settings) {
       for (int i = 0; i < g.n[t0]; ++i) {
         const std::size_t idx = std::size_t(i) + std::size_t(g.n[t0]) * std::size_t(j);
         switch (bc.kind) {
-          case FaceKind::no_slip: b.kind[idx] = Boundary::no_slip; continue;
-          case FaceKind::free_slip: b.kind[idx] = Boundary::free_slip; continue;
-          case FaceKind::pressure_outlet: b.kind[idx] = Boundary::outlet; continue;
-          case FaceKind::velocity_inlet: break;
+          case FaceKind::no_slip:
+            b.kind[idx] = Boundary::no_slip;
+            continue;
+          case FaceKind::free_slip:
+            b.kind[idx] = Boundary::free_slip;
+            continue;
+          case FaceKind::pressure_outlet:
+            b.kind[idx] = Boundary::outlet;
+            continue;
+          case FaceKind::velocity_inlet:
+            break;
         }
         const double x0 = g.lo[t0] + i * g.h[t0], y0 = g.lo[t1] + j * g.h[t1];
         double covered = 0, flow = 0;
@@ -235,8 +258,10 @@ double GasSolver::Impl::boundary_velocity(int a, const std::array<int, 3> &q, do
   if (side == 1) c[ua] -= 1;
   switch (boundary(2 * a + side, q)) {
     case Boundary::no_slip:
-    case Boundary::free_slip: return 0.0;
-    case Boundary::outlet: return outlet_value;
+    case Boundary::free_slip:
+      return 0.0;
+    case Boundary::outlet:
+      return outlet_value;
     case Boundary::inlet: {
       const BoundaryFace &f = bf[std::size_t(2 * a + side)];
       // superficial inflow -> interstitial velocity of the adjacent cell's gas
@@ -310,9 +335,11 @@ void GasSolver::set_exchange(std::span<const double> kk, std::span<const double>
                      std::to_string(sy.size()) + ", sz " + std::to_string(sz.size()) + ")");
   for (std::size_t c = 0; c < n; ++c) {
     if (!(std::isfinite(kk[c]) && std::isfinite(sx[c]) && std::isfinite(sy[c]) && std::isfinite(sz[c])))
-      throw NonFiniteError("gas: exchange term of cell " + std::to_string(c) + " is not finite (k " + num(kk[c]) +
-                           ", s = " + num(sx[c]) + " " + num(sy[c]) + " " + num(sz[c]) + ")");
-    if (kk[c] < 0) throw InputError("gas: exchange coefficient k of cell " + std::to_string(c) + " is " + num(kk[c]) + ", must be >= 0");
+      throw NonFiniteError("gas: exchange term of cell " + std::to_string(c) + " is not finite (k " +
+                           num(kk[c]) + ", s = " + num(sx[c]) + " " + num(sy[c]) + " " + num(sz[c]) + ")");
+    if (kk[c] < 0)
+      throw InputError("gas: exchange coefficient k of cell " + std::to_string(c) + " is " + num(kk[c]) +
+                       ", must be >= 0");
   }
   m.k.assign(kk.begin(), kk.end());
   m.src[0].assign(sx.begin(), sx.end());
@@ -326,7 +353,8 @@ void GasSolver::Impl::set_inlet_time(double t) {
     if (b.scheduled.empty()) continue;
     const std::vector<InletPatch> &patches = s.faces[std::size_t(f)].patches;
     b.inflow = b.inflow_fixed;
-    for (const BoundaryFace::Scheduled &sc : b.scheduled) b.inflow[sc.index] += sc.fraction * patches[sc.patch].velocity_at(t);
+    for (const BoundaryFace::Scheduled &sc : b.scheduled)
+      b.inflow[sc.index] += sc.fraction * patches[sc.patch].velocity_at(t);
   }
 }
 
@@ -445,7 +473,8 @@ void GasSolver::load_state(const std::string &bytes) {
   Reader r{bytes};
   char magic[8];
   r.get(magic, sizeof magic);
-  if (std::memcmp(magic, kMagic, sizeof kMagic) != 0) throw InputError("gas: not a gas-solver checkpoint state (bad magic/version)");
+  if (std::memcmp(magic, kMagic, sizeof kMagic) != 0)
+    throw InputError("gas: not a gas-solver checkpoint state (bad magic/version)");
   std::array<int, 3> n{};
   r.get(n.data(), sizeof(int) * 3);
   if (n != m.g.n)
@@ -473,8 +502,8 @@ void GasSolver::load_state(const std::string &bytes) {
   std::uint64_t n_chol = 0;
   r.get(&n_chol, sizeof n_chol);
   if (n_chol != 0 && n_chol != std::uint64_t(m.pm.m.nonZeros()))
-    throw InputError("gas: checkpoint pressure preconditioner has " + std::to_string(n_chol) + " values, this grid needs " +
-                     std::to_string(m.pm.m.nonZeros()));
+    throw InputError("gas: checkpoint pressure preconditioner has " + std::to_string(n_chol) +
+                     " values, this grid needs " + std::to_string(m.pm.m.nonZeros()));
   std::vector<double> chol_values(n_chol);
   r.get(chol_values.data(), n_chol * sizeof(double));
   if (r.at != bytes.size()) throw InputError("gas: checkpoint state has trailing bytes");

@@ -39,11 +39,13 @@ struct Grid {
     return std::size_t(d[0]) * std::size_t(d[1]) * std::size_t(d[2]);
   }
   std::size_t cell(const std::array<int, 3> &q) const {
-    return std::size_t(q[0]) + std::size_t(n[0]) * (std::size_t(q[1]) + std::size_t(n[1]) * std::size_t(q[2]));
+    return std::size_t(q[0]) +
+           std::size_t(n[0]) * (std::size_t(q[1]) + std::size_t(n[1]) * std::size_t(q[2]));
   }
   std::size_t face(int a, const std::array<int, 3> &q) const {
     const auto d = face_dims(a);
-    return std::size_t(q[0]) + std::size_t(d[0]) * (std::size_t(q[1]) + std::size_t(d[1]) * std::size_t(q[2]));
+    return std::size_t(q[0]) +
+           std::size_t(d[0]) * (std::size_t(q[1]) + std::size_t(d[1]) * std::size_t(q[2]));
   }
   std::array<std::size_t, 3> cell_strides() const {
     return {1, std::size_t(n[0]), std::size_t(n[0]) * std::size_t(n[1])};
@@ -89,9 +91,15 @@ inline void for_each_face(const Grid &g, F &&f) {
 template <class F>
 inline void with_axis(int a, F &&f) {
   switch (a) {
-    case 0: f(std::integral_constant<int, 0>{}); break;
-    case 1: f(std::integral_constant<int, 1>{}); break;
-    default: f(std::integral_constant<int, 2>{}); break;
+    case 0:
+      f(std::integral_constant<int, 0>{});
+      break;
+    case 1:
+      f(std::integral_constant<int, 1>{});
+      break;
+    default:
+      f(std::integral_constant<int, 2>{});
+      break;
   }
 }
 
@@ -101,10 +109,10 @@ enum class Boundary : unsigned char { no_slip, free_slip, outlet, inlet };
 // The per-cell faces of one domain face: kind and (inlets) the superficial inflow
 // velocity, area-weighted over the patches covering that cell face.
 struct BoundaryFace {
-  int axis = 0, side = 0;     // side 0: the min face, 1: the max face
-  std::array<int, 2> t{};     // the tangential axes, in x,y,z order
-  std::vector<Boundary> kind; // index: i_t0 + n[t0] * i_t1
-  std::vector<double> inflow; // m/s, superficial, into the domain
+  int axis = 0, side = 0;      // side 0: the min face, 1: the max face
+  std::array<int, 2> t{};      // the tangential axes, in x,y,z order
+  std::vector<Boundary> kind;  // index: i_t0 + n[t0] * i_t1
+  std::vector<double> inflow;  // m/s, superficial, into the domain
   // Scheduled patches (InletPatch::ramp) only: the constant patches' part of inflow, and
   // each scheduled patch's area fraction of a cell face; set_inlet_time adds them up.
   struct Scheduled {
@@ -135,7 +143,8 @@ template <int Order>
 void StencilMatrix<Order>::build(const std::array<int, 3> &dims) {
   const std::size_t rows = std::size_t(dims[0]) * std::size_t(dims[1]) * std::size_t(dims[2]);
   auto index = [&](const std::array<int, 3> &q) {
-    return std::size_t(q[0]) + std::size_t(dims[0]) * (std::size_t(q[1]) + std::size_t(dims[1]) * std::size_t(q[2]));
+    return std::size_t(q[0]) +
+           std::size_t(dims[0]) * (std::size_t(q[1]) + std::size_t(dims[1]) * std::size_t(q[2]));
   };
   std::vector<Eigen::Triplet<double, int>> trip;
   trip.reserve(rows * 7);
@@ -176,11 +185,11 @@ struct GasSolver::Impl {
   std::array<BoundaryFace, 6> bf;  // indexed by FaceId
 
   // State (all of it saved by save_state).
-  std::array<std::vector<double>, 3> u;  // face velocities (interstitial)
-  std::vector<double> p;                 // cell pressure, Pa
-  std::vector<double> dp;                // last pressure increment: the next solve's guess
-  std::vector<double> eps, eps_old;      // gas fraction now / at the last advance
-  std::vector<double> k;                 // exchange coefficient, kg m^-3 s^-1
+  std::array<std::vector<double>, 3> u;    // face velocities (interstitial)
+  std::vector<double> p;                   // cell pressure, Pa
+  std::vector<double> dp;                  // last pressure increment: the next solve's guess
+  std::vector<double> eps, eps_old;        // gas fraction now / at the last advance
+  std::vector<double> k;                   // exchange coefficient, kg m^-3 s^-1
   std::array<std::vector<double>, 3> src;  // exchange source, N/m^3
   bool eps_set = false;
   long steps = 0;
@@ -189,16 +198,18 @@ struct GasSolver::Impl {
   std::array<std::vector<double>, 3> uc, grad;
 
   // Work space and solvers, set up once per grid.
-  std::array<std::vector<double>, 3> phi;     // old superficial face velocity eps_f u
-  std::array<std::vector<double>, 3> eps_f;   // this step's gas fraction on the faces
-  std::array<std::vector<double>, 3> tau_c;   // cell-centred normal viscous stress (explicit)
-  std::array<std::vector<double>, 3> ustar;   // predicted face velocities
-  std::array<std::vector<double>, 3> diag;    // rho eps_old/dt + k per face (per volume)
-  std::array<std::vector<double>, 3> coef;    // pressure coefficient eps_m / a_P per face
+  std::array<std::vector<double>, 3> phi;    // old superficial face velocity eps_f u
+  std::array<std::vector<double>, 3> eps_f;  // this step's gas fraction on the faces
+  std::array<std::vector<double>, 3> tau_c;  // cell-centred normal viscous stress (explicit)
+  std::array<std::vector<double>, 3> ustar;  // predicted face velocities
+  std::array<std::vector<double>, 3> diag;   // rho eps_old/dt + k per face (per volume)
+  std::array<std::vector<double>, 3> coef;   // pressure coefficient eps_m / a_P per face
   std::array<MomentumMatrix, 3> mom;
   std::array<Eigen::VectorXd, 3> mom_rhs, mom_x, mom_diag;
   std::array<Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor, int>,
-                             Eigen::DiagonalPreconditioner<double>>, 3> mom_solver;
+                             Eigen::DiagonalPreconditioner<double>>,
+             3>
+      mom_solver;
   PressureMatrix pm;
   Eigen::VectorXd p_rhs, p_x;
   // "cg": conjugate gradients preconditioned by the exact Cholesky (LDL^T, AMD ordering)
@@ -206,7 +217,9 @@ struct GasSolver::Impl {
   // s.pressure_refactor_iterations iterations (eps moves little per gas step, so the lagged
   // factor stays an excellent preconditioner). chol_values: the matrix it was computed
   // from (saved in checkpoints so a restart continues bitwise).
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Lower, Eigen::AMDOrdering<int>> chol;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Lower,
+                        Eigen::AMDOrdering<int>>
+      chol;
   std::vector<double> chol_values;
   int last_iterations = 0;
   Eigen::VectorXd cg_r, cg_z, cg_p, cg_q, cg_r0;

@@ -102,7 +102,8 @@ StepReport GasSolver::Impl::advance(double dt) {
           du[1] = (u1[f1 + nx] - u1[f1]) * inv_h[1];
           du[2] = (u2[f2 + nx * ny] - u2[f2]) * inv_h[2];
           for (int d = 0; d < 3; ++d) div += du[d];
-          for (int d = 0; d < 3; ++d) tau_c[std::size_t(d)][i] = s.viscosity * eps[i] * (du[d] - 2.0 / 3.0 * div);
+          for (int d = 0; d < 3; ++d)
+            tau_c[std::size_t(d)][i] = s.viscosity * eps[i] * (du[d] - 2.0 / 3.0 * div);
         }
   }
   velocity_scale = 0;
@@ -164,7 +165,8 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
     half_rho_h[d] = conv ? 0.5 * rho / g.h[d] : 0.0;
   }
   const double inv_ha = inv_h[ua], mu_h2a = mu_h2[ua], half_rho_ha = half_rho_h[ua];
-  const double *__restrict ua_old = u[ua].data(), *__restrict tau_a = tau_c[ua].data(), *__restrict phi_a = phi[ua].data();
+  const double *__restrict ua_old = u[ua].data(), *__restrict tau_a = tau_c[ua].data(),
+                           *__restrict phi_a = phi[ua].data();
   // the fields as plain pointers: the loads stay out of the face loop (through the members
   // they were repeated after every store into the matrix)
   const double *__restrict en = eps.data(), *__restrict eo = eps_old.data(), *__restrict kx = k.data();
@@ -229,7 +231,8 @@ void GasSolver::Impl::assemble_momentum_axis(double dt) {
         const double phiL = phi_d[fL + off], phiR = phi_d[fR + off];
         const int jn = q[ud] + sgn;
         if (jn >= 0 && jn < g.n[ud]) {
-          const std::size_t cLn = sgn > 0 ? cL + cs[ud] : cL - cs[ud], cRn = sgn > 0 ? cR + cs[ud] : cR - cs[ud];
+          const std::size_t cLn = sgn > 0 ? cL + cs[ud] : cL - cs[ud],
+                            cRn = sgn > 0 ? cR + cs[ud] : cR - cs[ud];
           const double e_edge = 0.25 * (en[cL] + en[cR] + en[cLn] + en[cRn]);
           // eps mu du_d/dx_a on this edge (explicit)
           edge_stress[side] = mu * e_edge * (u_d[fR + off] - u_d[fL + off]) * inv_ha;
@@ -467,11 +470,17 @@ void GasSolver::Impl::solve_pressure(double dt, double umax_star, double ddt_max
       pressure_analysed = true;
       const bool fresh = chol_values.empty() || last_iterations > s.pressure_refactor_iterations;
       if (fresh) factorize_pressure(&rep);
-      if (warm) p_x = last; else p_x.setZero();
+      if (warm)
+        p_x = last;
+      else
+        p_x.setZero();
       iterations = pcg(s.tolerance * scale, p_x, warm ? cg_r0 : p_rhs, ok);
       if (!ok && !fresh) {  // a stale preconditioner: refresh it and try once more
         factorize_pressure(&rep);
-        if (warm) p_x = last; else p_x.setZero();
+        if (warm)
+          p_x = last;
+        else
+          p_x.setZero();
         iterations += pcg(s.tolerance * scale, p_x, warm ? cg_r0 : p_rhs, ok);
       }
       last_iterations = iterations;
@@ -505,13 +514,15 @@ void GasSolver::Impl::pressure_failure(const Eigen::VectorXd &res, int iteration
   Eigen::Index worst = 0;
   res.cwiseAbs().maxCoeff(&worst);
   std::ostringstream o;
-  o << "gas: the pressure solve (" << (s.linear_solver == "cg" ? "CG, lagged Cholesky preconditioner" : "BiCGSTAB, ILUT")
-    << ") did not converge at gas step " << steps + 1 << ": " << iterations << " iterations, relative residual "
-    << rep.residual << " (solver's own " << error << ", tolerance " << s.tolerance << ", max_iterations "
-    << s.max_iterations << "); largest residual in " << where(g, cell_coords(g, std::size_t(worst)))
-    << " with eps " << eps[std::size_t(worst)] << ", eps_old " << eps_old[std::size_t(worst)] << ", k "
-    << k[std::size_t(worst)] << " kg/m^3/s; min eps " << *std::min_element(eps.begin(), eps.end())
-    << ". Check the void fraction guards, dt (" << dt << " s) and max_iterations";
+  o << "gas: the pressure solve ("
+    << (s.linear_solver == "cg" ? "CG, lagged Cholesky preconditioner" : "BiCGSTAB, ILUT")
+    << ") did not converge at gas step " << steps + 1 << ": " << iterations
+    << " iterations, relative residual " << rep.residual << " (solver's own " << error << ", tolerance "
+    << s.tolerance << ", max_iterations " << s.max_iterations << "); largest residual in "
+    << where(g, cell_coords(g, std::size_t(worst))) << " with eps " << eps[std::size_t(worst)] << ", eps_old "
+    << eps_old[std::size_t(worst)] << ", k " << k[std::size_t(worst)] << " kg/m^3/s; min eps "
+    << *std::min_element(eps.begin(), eps.end()) << ". Check the void fraction guards, dt (" << dt
+    << " s) and max_iterations";
   throw SolverError(o.str());
 }
 
@@ -552,16 +563,16 @@ void GasSolver::Impl::check_projected_fields(double dt) const {
       if (c[ua] == g.n[ua]) c[ua] -= 1;
       std::ostringstream o;
       o << "gas: non-finite " << kComponent[a] << " velocity (" << v << ") on the " << kAxis[a]
-        << "-face at the low side of " << where(g, c) << " at gas step " << steps + 1 << " (eps " << eps[g.cell(c)]
-        << ", k " << k[g.cell(c)] << " kg/m^3/s, dt " << dt << " s)";
+        << "-face at the low side of " << where(g, c) << " at gas step " << steps + 1 << " (eps "
+        << eps[g.cell(c)] << ", k " << k[g.cell(c)] << " kg/m^3/s, dt " << dt << " s)";
       throw NonFiniteError(o.str());
     }
   }
   for (std::size_t c = 0; c < nc; ++c) {
     if (std::isfinite(p[c] + p_x[Eigen::Index(c)])) continue;
     std::ostringstream o;
-    o << "gas: non-finite pressure in " << where(g, cell_coords(g, c)) << " at gas step " << steps + 1 << " (eps "
-      << eps[c] << ", k " << k[c] << " kg/m^3/s)";
+    o << "gas: non-finite pressure in " << where(g, cell_coords(g, c)) << " at gas step " << steps + 1
+      << " (eps " << eps[c] << ", k " << k[c] << " kg/m^3/s)";
     throw NonFiniteError(o.str());
   }
 }

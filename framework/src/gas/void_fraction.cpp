@@ -38,8 +38,7 @@ Grid Grid::of(const gas::GasSettings &g) {
   return r;
 }
 
-Kernel::Kernel(const Grid &g, FluidScene::VoidScheme scheme, FluidScene::Smoothing smoothing,
-               double width)
+Kernel::Kernel(const Grid &g, FluidScene::VoidScheme scheme, FluidScene::Smoothing smoothing, double width)
     : g_(g), scheme_(scheme), smoothing_(smoothing), width_(width) {
   if (scheme_ == FluidScene::VoidScheme::smoothed && smoothing_ == FluidScene::Smoothing::diffusion) {
     // variance width^2 per axis = 2 D t: sum of D t / dx^2 over axes, split into steps
@@ -108,7 +107,8 @@ enum class AxisRule { pcm, sphere, gauss };
 // weight in each. Inlined into the build loop (a call per axis and particle was a fifth of
 // the build: BM_kernel/build 354 -> 293 us on one thread).
 template <AxisRule R>
-[[gnu::always_inline]] inline void axis_weights(const AxisGrid &ag, double x, double r, double inv_r, double width, AxisWeights &out) {
+[[gnu::always_inline]] inline void axis_weights(const AxisGrid &ag, double x, double r, double inv_r,
+                                                double width, AxisWeights &out) {
   if constexpr (R == AxisRule::pcm) {
     out.one(ag.cell(x));
     return;
@@ -163,7 +163,8 @@ void build_range(const Grid &g, double width, const ParticleStore &p, std::size_
     axis_weights<R>(gx, px[a], r, inv_r, width, ax);
     axis_weights<R>(gy, py[a], r, inv_r, width, ay);
     axis_weights<R>(gz, pz[a], r, inv_r, width, az);
-    const std::size_t m = static_cast<std::size_t>(ax.n) * static_cast<std::size_t>(ay.n) * static_cast<std::size_t>(az.n);
+    const std::size_t m =
+        static_cast<std::size_t>(ax.n) * static_cast<std::size_t>(ay.n) * static_cast<std::size_t>(az.n);
     if (used + m > buf.cell.size()) [[unlikely]] {
       const std::size_t grow = std::max(2 * buf.cell.size(), used + m + 1024);
       buf.cell.resize(grow);
@@ -180,7 +181,8 @@ void build_range(const Grid &g, double width, const ParticleStore &p, std::size_
       for (int kz = 0; kz < az.n; ++kz)
         for (int ky = 0; ky < ay.n; ++ky) {
           const double wyz = az.w[kz] * ay.w[ky];
-          const std::uint32_t base = nx * (static_cast<std::uint32_t>(ay.idx[ky]) + ny * static_cast<std::uint32_t>(az.idx[kz]));
+          const std::uint32_t base =
+              nx * (static_cast<std::uint32_t>(ay.idx[ky]) + ny * static_cast<std::uint32_t>(az.idx[kz]));
           for (int kx = 0; kx < ax.n; ++kx, ++k) {
             cell[k] = base + static_cast<std::uint32_t>(ax.idx[kx]);
             w[k] = wyz * ax.w[kx];
@@ -203,8 +205,11 @@ void Kernel::build(const ParticleStore &p) {
   const int nt = n >= kParallelMinParticles ? std::max(1, omp_get_max_threads()) : 1;
   if (part_.size() < static_cast<std::size_t>(nt)) part_.resize(static_cast<std::size_t>(nt));
   part_offset_.assign(static_cast<std::size_t>(nt) + 1, 0);
-  const bool gauss = scheme_ == FluidScene::VoidScheme::smoothed && smoothing_ == FluidScene::Smoothing::gaussian;
-  const AxisRule rule = scheme_ == FluidScene::VoidScheme::pcm ? AxisRule::pcm : gauss ? AxisRule::gauss : AxisRule::sphere;
+  const bool gauss =
+      scheme_ == FluidScene::VoidScheme::smoothed && smoothing_ == FluidScene::Smoothing::gaussian;
+  const AxisRule rule = scheme_ == FluidScene::VoidScheme::pcm ? AxisRule::pcm
+                        : gauss                                ? AxisRule::gauss
+                                                               : AxisRule::sphere;
 #pragma omp parallel num_threads(nt)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -213,9 +218,15 @@ void Kernel::build(const ParticleStore &p) {
     BuildBuffer &buf = part_[t];
     std::uint32_t *end = start_.data() + b + 1;
     switch (rule) {
-      case AxisRule::pcm: build_range<AxisRule::pcm>(g_, width_, p, b, e, buf, end); break;
-      case AxisRule::sphere: build_range<AxisRule::sphere>(g_, width_, p, b, e, buf, end); break;
-      case AxisRule::gauss: build_range<AxisRule::gauss>(g_, width_, p, b, e, buf, end); break;
+      case AxisRule::pcm:
+        build_range<AxisRule::pcm>(g_, width_, p, b, e, buf, end);
+        break;
+      case AxisRule::sphere:
+        build_range<AxisRule::sphere>(g_, width_, p, b, e, buf, end);
+        break;
+      case AxisRule::gauss:
+        build_range<AxisRule::gauss>(g_, width_, p, b, e, buf, end);
+        break;
     }
     part_offset_[t + 1] = buf.used;
 #pragma omp barrier
@@ -300,7 +311,8 @@ void scatter_chunked(std::size_t n, std::size_t nc, const std::uint32_t *st, con
 // The gather of M fields, particles [0, n) split over the threads when `parallel`.
 template <std::size_t M>
 void gather(std::ptrdiff_t n, const std::uint32_t *st, const std::uint32_t *cl, const double *wt,
-            const std::array<const double *, kMaxFields> &f, const std::array<double *, kMaxFields> &q, bool parallel) {
+            const std::array<const double *, kMaxFields> &f, const std::array<double *, kMaxFields> &q,
+            bool parallel) {
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::ptrdiff_t a = 0; a < n; ++a) {
     std::array<double, M> s{};
@@ -317,14 +329,30 @@ void gather(std::ptrdiff_t n, const std::uint32_t *st, const std::uint32_t *cl, 
 template <class F>
 void with_count(std::size_t m, F &&f) {
   switch (m) {
-    case 1: f(std::integral_constant<std::size_t, 1>{}); break;
-    case 2: f(std::integral_constant<std::size_t, 2>{}); break;
-    case 3: f(std::integral_constant<std::size_t, 3>{}); break;
-    case 4: f(std::integral_constant<std::size_t, 4>{}); break;
-    case 5: f(std::integral_constant<std::size_t, 5>{}); break;
-    case 6: f(std::integral_constant<std::size_t, 6>{}); break;
-    case 7: f(std::integral_constant<std::size_t, 7>{}); break;
-    default: f(std::integral_constant<std::size_t, 8>{}); break;
+    case 1:
+      f(std::integral_constant<std::size_t, 1>{});
+      break;
+    case 2:
+      f(std::integral_constant<std::size_t, 2>{});
+      break;
+    case 3:
+      f(std::integral_constant<std::size_t, 3>{});
+      break;
+    case 4:
+      f(std::integral_constant<std::size_t, 4>{});
+      break;
+    case 5:
+      f(std::integral_constant<std::size_t, 5>{});
+      break;
+    case 6:
+      f(std::integral_constant<std::size_t, 6>{});
+      break;
+    case 7:
+      f(std::integral_constant<std::size_t, 7>{});
+      break;
+    default:
+      f(std::integral_constant<std::size_t, 8>{});
+      break;
   }
 }
 }  // namespace
@@ -337,10 +365,12 @@ void Kernel::distribute(std::span<const double> q, std::span<double> out) const 
 // a time would give them; with many particles (and no more chunk sums than weights) in
 // fixed particle chunks summed in order, the chunks on several threads (scatter_chunked:
 // a serial scatter of the Tang bed's 12,000 particles took 70 us per field and gas step).
-void Kernel::distribute_fields(std::span<const std::span<const double>> q, std::span<const std::span<double>> out) const {
+void Kernel::distribute_fields(std::span<const std::span<const double>> q,
+                               std::span<const std::span<double>> out) const {
   const std::size_t m = q.size();
   if (m == 0) return;
-  if (m > kMaxFields || out.size() != m) throw std::logic_error("Kernel::distribute_fields: 1 to 8 fields, one output each");
+  if (m > kMaxFields || out.size() != m)
+    throw std::logic_error("Kernel::distribute_fields: 1 to 8 fields, one output each");
   std::array<const double *, kMaxFields> v{};
   std::array<double *, kMaxFields> f{};
   for (std::size_t k = 0; k < m; ++k) {
@@ -372,7 +402,8 @@ void Kernel::interpolate_fields(std::span<const std::span<const double>> fields,
                                 std::span<const std::span<double>> out) const {
   const std::size_t m = fields.size();
   if (m == 0) return;
-  if (m > kMaxFields || out.size() != m) throw std::logic_error("Kernel::interpolate_fields: 1 to 8 fields, one output each");
+  if (m > kMaxFields || out.size() != m)
+    throw std::logic_error("Kernel::interpolate_fields: 1 to 8 fields, one output each");
   std::array<const double *, kMaxFields> f{};
   std::array<double *, kMaxFields> q{};
   std::vector<std::vector<double>> copies;
@@ -396,14 +427,16 @@ void Kernel::interpolate_fields(std::span<const std::span<const double>> fields,
 // neighbour (boundary) contributing nothing: symmetric, and the sum is kept exactly.
 void Kernel::diffuse(std::span<double> f) const {
   const int nx = g_.n[0], ny = g_.n[1], nz = g_.n[2];
-  const std::size_t sx = 1, sy = static_cast<std::size_t>(nx), sz = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  const std::size_t sx = 1, sy = static_cast<std::size_t>(nx),
+                    sz = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   for (int s = 0; s < steps_; ++s) {
     std::copy(f.begin(), f.end(), tmp_.begin());
     const double *t = tmp_.data();
     for (int iz = 0; iz < nz; ++iz)
       for (int iy = 0; iy < ny; ++iy)
         for (int ix = 0; ix < nx; ++ix) {
-          const std::size_t c = static_cast<std::size_t>(ix) + sy * static_cast<std::size_t>(iy) + sz * static_cast<std::size_t>(iz);
+          const std::size_t c = static_cast<std::size_t>(ix) + sy * static_cast<std::size_t>(iy) +
+                                sz * static_cast<std::size_t>(iz);
           double d = 0;
           if (ix > 0) d += alpha_[0] * (t[c - sx] - t[c]);
           if (ix < nx - 1) d += alpha_[0] * (t[c + sx] - t[c]);

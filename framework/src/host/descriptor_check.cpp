@@ -25,14 +25,13 @@ namespace wetbed::host {
 namespace {
 
 bool valid_stage(int s) {
-  return s == WB_STAGE_CONTACT_NORMAL || s == WB_STAGE_COHESION ||
-         s == WB_STAGE_CONTACT_TANGENTIAL || s == WB_STAGE_ROLLING || s == WB_STAGE_DRAG ||
-         s == WB_STAGE_ANALYSIS;
+  return s == WB_STAGE_CONTACT_NORMAL || s == WB_STAGE_COHESION || s == WB_STAGE_CONTACT_TANGENTIAL ||
+         s == WB_STAGE_ROLLING || s == WB_STAGE_DRAG || s == WB_STAGE_ANALYSIS;
 }
 
 bool is_pair_stage(wb_stage s) {
-  return s == WB_STAGE_CONTACT_NORMAL || s == WB_STAGE_COHESION ||
-         s == WB_STAGE_CONTACT_TANGENTIAL || s == WB_STAGE_ROLLING;
+  return s == WB_STAGE_CONTACT_NORMAL || s == WB_STAGE_COHESION || s == WB_STAGE_CONTACT_TANGENTIAL ||
+         s == WB_STAGE_ROLLING;
 }
 
 // ---- the build fingerprint -------------------------------------------------------------
@@ -85,9 +84,12 @@ std::string check_value(const wb_param &p, const nlohmann::json &v) {
     return "";
   };
   switch (p.type) {
-    case WB_PARAM_NUMBER: return check_number(v, false);
-    case WB_PARAM_INTEGER: return check_number(v, true);
-    case WB_PARAM_BOOL: return v.is_boolean() ? "" : "not a bool";
+    case WB_PARAM_NUMBER:
+      return check_number(v, false);
+    case WB_PARAM_INTEGER:
+      return check_number(v, true);
+    case WB_PARAM_BOOL:
+      return v.is_boolean() ? "" : "not a bool";
     case WB_PARAM_STRING: {
       if (!v.is_string()) return "not a string";
       if (p.choices) {
@@ -128,12 +130,10 @@ std::string check_params(const wb_model_desc &m) {
     if (!p.required && !p.default_json) return pn + " is optional but has no default";
     if (p.default_json) {
       const auto v = nlohmann::json::parse(p.default_json, nullptr, false);
-      if (v.is_discarded())
-        return pn + " default '" + std::string(p.default_json) + "' is not valid JSON";
+      if (v.is_discarded()) return pn + " default '" + std::string(p.default_json) + "' is not valid JSON";
       // a null default means "not set": the model falls back to another value (documented)
       if (!v.is_null())
-        if (auto r = check_value(p, v); !r.empty())
-          return pn + " default " + v.dump() + " is " + r;
+        if (auto r = check_value(p, v); !r.empty()) return pn + " default " + v.dump() + " is " + r;
     }
   }
   return "";
@@ -157,7 +157,8 @@ std::string check_model(const wb_model_desc &m, std::size_t index) {
     return mn + " has only one of get_state/set_state";
   if (m.n_knobs > 0 && !m.knobs) return mn + ": n_knobs is set but knobs is NULL";
   for (std::size_t k = 0; k < m.n_knobs; ++k)
-    if (!m.knobs[k].param || !*m.knobs[k].param) return mn + ": knob #" + std::to_string(k) + " names no parameter";
+    if (!m.knobs[k].param || !*m.knobs[k].param)
+      return mn + ": knob #" + std::to_string(k) + " names no parameter";
   if (auto r = check_params(m); !r.empty()) return mn + ": " + r;
   return "";
 }
@@ -177,9 +178,10 @@ std::string check_stamp(const wb_abi_stamp &stamp, const std::string &file) {
   if (hard_part(fp) != hard_part(host_fp))
     return "build fingerprint mismatch: plugin '" + hard_part(fp) + "', host '" + hard_part(host_fp) + "'";
   if (!soft_parts_agree(soft_part(fp), soft_part(host_fp)))
-    spdlog::warn("plugin {} was built with '{}', the host with '{}' (informational: only C crosses "
-                 "the boundary)",
-                 file, soft_part(fp), soft_part(host_fp));
+    spdlog::warn(
+        "plugin {} was built with '{}', the host with '{}' (informational: only C crosses "
+        "the boundary)",
+        file, soft_part(fp), soft_part(host_fp));
   return "";
 }
 
@@ -187,7 +189,8 @@ std::string check_plugin_desc(const wb_plugin_desc *desc, const wb_abi_stamp &st
   if (!desc) return "entry point returned no descriptor";
   if (desc->abi_major != stamp.abi_major || desc->abi_minor != stamp.abi_minor)
     return "descriptor ABI " + std::to_string(desc->abi_major) + "." + std::to_string(desc->abi_minor) +
-           " differs from the stamp's " + std::to_string(stamp.abi_major) + "." + std::to_string(stamp.abi_minor);
+           " differs from the stamp's " + std::to_string(stamp.abi_major) + "." +
+           std::to_string(stamp.abi_minor);
   if (!desc->library || !*desc->library) return "descriptor has no family name";
   if (desc->n_models == 0 || !desc->models) return "library declares no models";
   // The descriptors are read with the plugin's own stride: a plugin built against an
@@ -195,8 +198,8 @@ std::string check_plugin_desc(const wb_plugin_desc *desc, const wb_abi_stamp &st
   constexpr std::size_t kMinDescSize = offsetof(wb_model_desc, analyze) + sizeof(void *);
   if (desc->model_desc_size < kMinDescSize)
     return "descriptor states a model descriptor size of " + std::to_string(desc->model_desc_size) +
-           " bytes, less than the " + std::to_string(kMinDescSize) + " of ABI " + std::to_string(WB_ABI_MAJOR) +
-           ".0";
+           " bytes, less than the " + std::to_string(kMinDescSize) + " of ABI " +
+           std::to_string(WB_ABI_MAJOR) + ".0";
   return "";
 }
 

@@ -44,8 +44,7 @@ constexpr std::uint32_t kShtSymtab = 2, kShtStrtab = 3, kShtNobits = 8, kShtDyns
 template <class T>
 T read_le(const std::vector<unsigned char> &d, std::size_t off) {
   T v = 0;
-  for (std::size_t b = 0; b < sizeof(T); ++b)
-    v = static_cast<T>(v | (static_cast<T>(d[off + b]) << (8 * b)));
+  for (std::size_t b = 0; b < sizeof(T); ++b) v = static_cast<T>(v | (static_cast<T>(d[off + b]) << (8 * b)));
   return v;
 }
 
@@ -72,8 +71,7 @@ std::string read_headers(const std::string &path, Elf &e) {
   e.d.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
   const std::vector<unsigned char> &d = e.d;
   const std::uint64_t size = d.size();
-  if (size < 64 || d[0] != 0x7f || d[1] != 'E' || d[2] != 'L' || d[3] != 'F')
-    return "not an ELF file";
+  if (size < 64 || d[0] != 0x7f || d[1] != 'E' || d[2] != 'L' || d[3] != 'F') return "not an ELF file";
   if (d[4] != 2) return "not a 64-bit ELF file";
   if (d[5] != 1) return "not a little-endian ELF file";
   const auto e_type = read_le<std::uint16_t>(d, 16);

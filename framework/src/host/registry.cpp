@@ -199,7 +199,8 @@ bool PluginRegistry::load_library(const std::string &path) {
   }
   const std::string file = canon.string();
   if (std::find(loaded_paths_.begin(), loaded_paths_.end(), file) != loaded_paths_.end())
-    return std::any_of(models_.begin(), models_.end(), [&](const LoadedModel &m) { return m.library_path == file; });
+    return std::any_of(models_.begin(), models_.end(),
+                       [&](const LoadedModel &m) { return m.library_path == file; });
   loaded_paths_.push_back(file);
   auto fail = [&](const std::string &reason) {
     failures_.push_back({file, reason});
@@ -269,7 +270,8 @@ std::string PluginRegistry::unknown_model_message(std::string_view name,
   }
   msg += msg.back() == '?' ? " " : "; ";
   msg += "available " + what + "s: " + (candidates.empty() ? std::string("none") : join(candidates, ", "));
-  if (models_.empty()) msg += "; searched: " + (searched_.empty() ? std::string("nothing") : join(searched_, ", "));
+  if (models_.empty())
+    msg += "; searched: " + (searched_.empty() ? std::string("nothing") : join(searched_, ", "));
   if (!failures_.empty()) {
     std::vector<std::string> f;
     for (const auto &x : failures_) f.push_back(x.path + ": " + x.reason);
@@ -278,8 +280,7 @@ std::string PluginRegistry::unknown_model_message(std::string_view name,
   return msg;
 }
 
-ModelInstance::ModelInstance(const LoadedModel &model, const nlohmann::json &params,
-                             const wb_host *host)
+ModelInstance::ModelInstance(const LoadedModel &model, const nlohmann::json &params, const wb_host *host)
     : model_(model) {
   wb_error err{};
   int rc = 1;
@@ -294,8 +295,8 @@ ModelInstance::ModelInstance(const LoadedModel &model, const nlohmann::json &par
   if (rc != 0) {
     err.message[sizeof err.message - 1] = '\0';
     self_ = nullptr;
-    throw PluginError("model '" + label() + "' (" + model_.library_path + "): " +
-                      (err.message[0] ? err.message : "create failed without a message"));
+    throw PluginError("model '" + label() + "' (" + model_.library_path +
+                      "): " + (err.message[0] ? err.message : "create failed without a message"));
   }
 }
 

@@ -22,12 +22,18 @@ namespace wetbed {
 
 const char *stage_name(wb_stage stage) {
   switch (stage) {
-    case WB_STAGE_CONTACT_NORMAL: return "contact.normal";
-    case WB_STAGE_COHESION: return "cohesion";
-    case WB_STAGE_CONTACT_TANGENTIAL: return "contact.tangential";
-    case WB_STAGE_ROLLING: return "rolling";
-    case WB_STAGE_DRAG: return "drag";
-    case WB_STAGE_ANALYSIS: return "analysis";
+    case WB_STAGE_CONTACT_NORMAL:
+      return "contact.normal";
+    case WB_STAGE_COHESION:
+      return "cohesion";
+    case WB_STAGE_CONTACT_TANGENTIAL:
+      return "contact.tangential";
+    case WB_STAGE_ROLLING:
+      return "rolling";
+    case WB_STAGE_DRAG:
+      return "drag";
+    case WB_STAGE_ANALYSIS:
+      return "analysis";
   }
   return "unknown";
 }
@@ -42,12 +48,18 @@ namespace host {
 
 const char *param_type_name(int t) {
   switch (t) {
-    case WB_PARAM_NUMBER: return "number";
-    case WB_PARAM_INTEGER: return "integer";
-    case WB_PARAM_BOOL: return "bool";
-    case WB_PARAM_STRING: return "string";
-    case WB_PARAM_NUMBER_LIST: return "number_list";
-    case WB_PARAM_INTEGER_LIST: return "integer_list";
+    case WB_PARAM_NUMBER:
+      return "number";
+    case WB_PARAM_INTEGER:
+      return "integer";
+    case WB_PARAM_BOOL:
+      return "bool";
+    case WB_PARAM_STRING:
+      return "string";
+    case WB_PARAM_NUMBER_LIST:
+      return "number_list";
+    case WB_PARAM_INTEGER_LIST:
+      return "integer_list";
   }
   return nullptr;
 }
@@ -93,9 +105,12 @@ nlohmann::json model_json(const LoadedModel &lm) {
   for (unsigned bit = 0; bit < 32; ++bit) {
     const std::uint32_t mask = 1u << bit;
     if (!(m.fields_read & mask)) continue;
-    if (mask == WB_FIELD_ROLLING_VELOCITY) fields.push_back("rolling_velocity");
-    else if (mask == WB_FIELD_LIQUID) fields.push_back("liquid");
-    else fields.push_back("bit" + std::to_string(bit));
+    if (mask == WB_FIELD_ROLLING_VELOCITY)
+      fields.push_back("rolling_velocity");
+    else if (mask == WB_FIELD_LIQUID)
+      fields.push_back("liquid");
+    else
+      fields.push_back("bit" + std::to_string(bit));
   }
   j["fields_read"] = fields;
   j["history_slots"] = m.history_slots;
@@ -110,7 +125,8 @@ nlohmann::json model_json(const LoadedModel &lm) {
 
 nlohmann::json PluginRegistry::to_json() const {
   nlohmann::json j;
-  j["host"] = {{"abi_major", WB_ABI_MAJOR}, {"abi_minor", WB_ABI_MINOR}, {"fingerprint", WB_BUILD_FINGERPRINT}};
+  j["host"] = {
+      {"abi_major", WB_ABI_MAJOR}, {"abi_minor", WB_ABI_MINOR}, {"fingerprint", WB_BUILD_FINGERPRINT}};
   std::vector<const LoadedModel *> sorted = models();
   std::stable_sort(sorted.begin(), sorted.end(), [](const LoadedModel *a, const LoadedModel *b) {
     if (a->desc->stage != b->desc->stage) return a->desc->stage < b->desc->stage;

@@ -78,10 +78,12 @@ std::vector<fs::path> list_checkpoints(const fs::path &dir) {
   std::error_code ec;
   for (const auto &e : fs::directory_iterator(dir / kFolder, ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("ckpt_", 0) == 0 && n.size() > 5 + 5 && n.substr(n.size() - 5) == kSuffix) v.push_back(e.path());
+    if (n.rfind("ckpt_", 0) == 0 && n.size() > 5 + 5 && n.substr(n.size() - 5) == kSuffix)
+      v.push_back(e.path());
   }
   // fixed-width step numbers: the names sort like the steps
-  std::sort(v.begin(), v.end(), [](const fs::path &a, const fs::path &b) { return a.filename() > b.filename(); });
+  std::sort(v.begin(), v.end(),
+            [](const fs::path &a, const fs::path &b) { return a.filename() > b.filename(); });
   return v;
 }
 
@@ -125,8 +127,10 @@ std::string encode(const Sections &s) {
 
 Sections decode(const std::string &bytes) {
   constexpr std::size_t kTrailer = sizeof(std::uint64_t) + sizeof kEnd;
-  if (bytes.size() < sizeof kMagic + 8 + kTrailer) throw CheckpointError("file too short (" + std::to_string(bytes.size()) + " bytes): truncated");
-  if (bytes.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0) throw CheckpointError("not a wetbed checkpoint (wrong magic)");
+  if (bytes.size() < sizeof kMagic + 8 + kTrailer)
+    throw CheckpointError("file too short (" + std::to_string(bytes.size()) + " bytes): truncated");
+  if (bytes.compare(0, sizeof kMagic, kMagic, sizeof kMagic) != 0)
+    throw CheckpointError("not a wetbed checkpoint (wrong magic)");
   if (bytes.compare(bytes.size() - sizeof kEnd, sizeof kEnd, kEnd, sizeof kEnd) != 0)
     throw CheckpointError("no end marker: truncated");
   const std::size_t body = bytes.size() - kTrailer;
@@ -187,7 +191,8 @@ void write(const std::string &out_dir, std::uint64_t step, const std::string &by
   }
   // keep the newest `keep`; only after the new one is durable
   const auto all = list_checkpoints(out_dir);
-  for (std::size_t k = static_cast<std::size_t>(std::max(keep, 1)); k < all.size(); ++k) fs::remove(all[k], ec);
+  for (std::size_t k = static_cast<std::size_t>(std::max(keep, 1)); k < all.size(); ++k)
+    fs::remove(all[k], ec);
 }
 
 Loaded load_newest(const std::string &out_dir) {
@@ -241,8 +246,10 @@ Scene resume_scene(const Sections &s, PluginRegistry &registry, bool allow_chang
   }
   // name@version by scene path, then and now
   std::map<std::string, std::string> then_m, now_m;
-  for (const auto &m : saved_models) then_m[m.at("path").get<std::string>()] = m.at("model").get<std::string>();
-  for (const auto &m : now.resolved.at("models")) now_m[m.at("path").get<std::string>()] = m.at("model").get<std::string>();
+  for (const auto &m : saved_models)
+    then_m[m.at("path").get<std::string>()] = m.at("model").get<std::string>();
+  for (const auto &m : now.resolved.at("models"))
+    now_m[m.at("path").get<std::string>()] = m.at("model").get<std::string>();
   std::vector<Issue> diffs;
   bool only_diagnostics = true;
   auto name_of = [](const std::string &label) { return label.substr(0, label.find('@')); };
@@ -253,7 +260,8 @@ Scene resume_scene(const Sections &s, PluginRegistry &registry, bool allow_chang
       const std::string was = a == then_m.end() ? "none" : a->second;
       const std::string is = b == now_m.end() ? "none" : b->second;
       if (was == is) continue;
-      diffs.push_back({path, json(is).dump(), "the checkpoint was written with " + was + ", this run would load " + is});
+      diffs.push_back(
+          {path, json(is).dump(), "the checkpoint was written with " + was + ", this run would load " + is});
       if (path.rfind("effects.analysis[", 0) != 0 || a == then_m.end() || b == now_m.end() ||
           name_of(was) != name_of(is))
         only_diagnostics = false;

@@ -137,8 +137,7 @@ void copy_file_atomic(const std::string &src, const std::string &dst) {
 // A relative path that stays below the folder: no root, no "..", not empty.
 fs::path checked_relpath(const std::string &relpath) {
   if (relpath.empty()) throw OutputError("output path is empty");
-  if (relpath.find('\0') != std::string::npos)
-    throw OutputError("output path contains a NUL character");
+  if (relpath.find('\0') != std::string::npos) throw OutputError("output path contains a NUL character");
   const fs::path p(relpath);
   if (p.is_absolute() || p.has_root_name() || p.has_root_directory())
     throw OutputError("output path '" + relpath +
@@ -163,10 +162,14 @@ void make_parents(const fs::path &file) {
 
 spdlog::level::level_enum to_spdlog(int level) {
   switch (level) {
-    case WB_LOG_DEBUG: return spdlog::level::debug;
-    case WB_LOG_WARN: return spdlog::level::warn;
-    case WB_LOG_ERROR: return spdlog::level::err;
-    default: return spdlog::level::info;
+    case WB_LOG_DEBUG:
+      return spdlog::level::debug;
+    case WB_LOG_WARN:
+      return spdlog::level::warn;
+    case WB_LOG_ERROR:
+      return spdlog::level::err;
+    default:
+      return spdlog::level::info;
   }
 }
 
@@ -198,8 +201,8 @@ int guarded(wb_error *err, F &&f) noexcept {
 
 int no_output(void *, const char *relpath, const void *, size_t, wb_error *err) noexcept {
   try {
-    const std::string msg = std::string("cannot write '") + (relpath ? relpath : "") +
-                            "': no output folder in this context";
+    const std::string msg =
+        std::string("cannot write '") + (relpath ? relpath : "") + "': no output folder in this context";
     fill_error(err, msg.c_str());
   } catch (...) {
     fill_error(err, "no output folder in this context");
@@ -301,14 +304,12 @@ void OutputDir::open_folder(bool overwrite, bool resume) {
   const std::string probe =
       (p / (".wetbed-probe." + std::to_string(static_cast<long long>(::getpid())))).string();
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw OutputError("output folder '" + dir_ + "' is not writable: " + errno_text(errno));
+  if (fd < 0) throw OutputError("output folder '" + dir_ + "' is not writable: " + errno_text(errno));
   int e = write_all(fd, "wetbed\n", 7);
   if (e == 0 && ::fsync(fd) != 0) e = errno;
   if (::close(fd) != 0 && e == 0) e = errno;
   ::unlink(probe.c_str());
-  if (e != 0)
-    throw OutputError("output folder '" + dir_ + "' is not writable: " + errno_text(e));
+  if (e != 0) throw OutputError("output folder '" + dir_ + "' is not writable: " + errno_text(e));
 
   host_.ctx = this;
   host_.log = &host_log;
@@ -316,16 +317,16 @@ void OutputDir::open_folder(bool overwrite, bool resume) {
                         wb_error *err) noexcept -> int {
     return guarded(err, [&] {
       if (!rel) throw OutputError("output path is null");
-      static_cast<OutputDir *>(ctx)->write(
-          rel, std::string(static_cast<const char *>(data), data ? size : 0));
+      static_cast<OutputDir *>(ctx)->write(rel,
+                                           std::string(static_cast<const char *>(data), data ? size : 0));
     });
   };
   host_.append_file = [](void *ctx, const char *rel, const void *data, size_t size,
                          wb_error *err) noexcept -> int {
     return guarded(err, [&] {
       if (!rel) throw OutputError("output path is null");
-      static_cast<OutputDir *>(ctx)->append(
-          rel, std::string(static_cast<const char *>(data), data ? size : 0));
+      static_cast<OutputDir *>(ctx)->append(rel,
+                                            std::string(static_cast<const char *>(data), data ? size : 0));
     });
   };
   host_.output_dir = dir_.c_str();
@@ -370,8 +371,7 @@ void OutputDir::append(const std::string &relpath, const std::string &data) {
     it = growing_.emplace(key, std::move(g)).first;
   }
   Growing &g = *it->second;
-  if (g.finished)
-    throw OutputError("cannot append to '" + g.final_path + "': it was already finalized");
+  if (g.finished) throw OutputError("cannot append to '" + g.final_path + "': it was already finalized");
   g.buffer += data;
   g.dirty = true;
   if (g.buffer.size() >= Growing::kBufferLimit) g.drain();

@@ -18,8 +18,7 @@ namespace wetbed {
 namespace detail {
 // Defined in scene_resolve.cpp: resolve_scene that starts from issues already found
 // (by the overrides), so the user sees every problem at once.
-Scene resolve_with(const json &scene, const PluginRegistry &registry,
-                   std::vector<Issue> issues);
+Scene resolve_with(const json &scene, const PluginRegistry &registry, std::vector<Issue> issues);
 }  // namespace detail
 
 using detail::json;
@@ -57,7 +56,8 @@ std::string parse_reason(const char *what) {
 std::string overflow_reason(const char *what, std::string &number) {
   const std::string_view w(what);
   const auto open = w.find('\''), close = w.rfind('\'');
-  number = open != std::string_view::npos && close > open ? std::string(w.substr(open + 1, close - open - 1)) : "";
+  number =
+      open != std::string_view::npos && close > open ? std::string(w.substr(open + 1, close - open - 1)) : "";
   return "the number " + number + " is larger than a double holds";
 }
 
@@ -129,8 +129,8 @@ bool split_path(std::string_view path, std::vector<Step> &steps, std::string &wh
 
 // Applies one override to `root`; returns false with an Issue when the path cannot be
 // followed. `root` is a copy, so a failed override leaves no half-made keys behind.
-bool apply_one(json &root, const std::vector<Step> &steps, const json &value,
-               const std::string &value_text, std::vector<Issue> &issues) {
+bool apply_one(json &root, const std::vector<Step> &steps, const json &value, const std::string &value_text,
+               std::vector<Issue> &issues) {
   json *node = &root;
   std::string at;  // normalised path of `node`
   for (const Step &s : steps) {
@@ -148,9 +148,8 @@ bool apply_one(json &root, const std::vector<Step> &steps, const json &value,
       if (idx >= node->size()) {
         issues.push_back({next, value_text,
                           "--set: index " + s.key + " is past the end of " + at + " (" +
-                              std::to_string(node->size()) +
-                              " elements; index " + std::to_string(node->size()) +
-                              " appends)"});
+                              std::to_string(node->size()) + " elements; index " +
+                              std::to_string(node->size()) + " appends)"});
         return false;
       }
       node = &(*node)[idx];
@@ -161,15 +160,14 @@ bool apply_one(json &root, const std::vector<Step> &steps, const json &value,
     if (s.bracket) {
       issues.push_back({next, value_text,
                         "--set: " + at + " is " +
-                            (node->is_null() ? std::string("missing")
-                                             : detail::type_name(*node)) +
+                            (node->is_null() ? std::string("missing") : detail::type_name(*node)) +
                             ", not an array"});
       return false;
     }
     if (node->is_null()) *node = json::object();  // a missing key on the way: create it
     if (!node->is_object()) {
-      std::string msg = "--set: cannot go into " + at + ": it is " + detail::type_name(*node) +
-                        ", not an object";
+      std::string msg =
+          "--set: cannot go into " + at + ": it is " + detail::type_name(*node) + ", not an object";
       if (node->is_array()) msg += "; address an element by index, e.g. " + detail::path_index(at, 0);
       issues.push_back({next, value_text, msg});
       return false;
@@ -207,7 +205,9 @@ json read_json_file(const std::string &path) {
     if (!repeated.empty()) {
       std::vector<Issue> issues;
       for (const auto &k : repeated)
-        issues.push_back({"", "", path + ": key '" + k + "' appears twice in one object; JSON would keep only the last value"});
+        issues.push_back(
+            {"", "",
+             path + ": key '" + k + "' appears twice in one object; JSON would keep only the last value"});
       throw InputError(std::move(issues));
     }
     return j;
@@ -225,8 +225,7 @@ json read_json_file(const std::string &path) {
   }
 }
 
-void apply_overrides(json &scene, const std::vector<std::string> &sets,
-                     std::vector<Issue> &issues) {
+void apply_overrides(json &scene, const std::vector<std::string> &sets, std::vector<Issue> &issues) {
   for (const std::string &set : sets) {
     // Command-line bytes are not checked by any JSON parser: a string that is not UTF-8
     // would make every later dump (this message, resolved.json) throw.
@@ -275,8 +274,7 @@ Scene resolve_scene(const json &scene, const PluginRegistry &registry) {
   return detail::resolve_with(scene, registry, {});
 }
 
-Scene load_scene(const std::string &path, const std::vector<std::string> &sets,
-                 PluginRegistry &registry) {
+Scene load_scene(const std::string &path, const std::vector<std::string> &sets, PluginRegistry &registry) {
   json scene = read_json_file(path);
   std::vector<Issue> issues;
   apply_overrides(scene, sets, issues);

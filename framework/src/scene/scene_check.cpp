@@ -60,15 +60,23 @@ std::string suggestion(const std::string &word, const std::vector<std::string> &
 
 std::string type_name(const json &v) {
   switch (v.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "an object";
-    case json::value_t::array: return "an array";
-    case json::value_t::string: return "a string";
-    case json::value_t::boolean: return "a boolean";
+    case json::value_t::null:
+      return "null";
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "an array";
+    case json::value_t::string:
+      return "a string";
+    case json::value_t::boolean:
+      return "a boolean";
     case json::value_t::number_integer:
-    case json::value_t::number_unsigned: return "an integer";
-    case json::value_t::number_float: return "a number";
-    default: return "a value of another type";
+    case json::value_t::number_unsigned:
+      return "an integer";
+    case json::value_t::number_float:
+      return "a number";
+    default:
+      return "a value of another type";
   }
 }
 
@@ -82,8 +90,8 @@ bool Bound::contains(double x) const {
 std::string Bound::describe() const {
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
   if (has_lo && has_hi)
-    return std::string("must be in ") + (lo_open ? "(" : "[") + num_text(lo) + ", " +
-           num_text(hi) + (hi_open ? ")" : "]");
+    return std::string("must be in ") + (lo_open ? "(" : "[") + num_text(lo) + ", " + num_text(hi) +
+           (hi_open ? ")" : "]");
   if (has_lo) return std::string("must be ") + (lo_open ? "> " : ">= ") + num_text(lo);
   if (has_hi) return std::string("must be ") + (hi_open ? "< " : "<= ") + num_text(hi);
   return "must be a finite number";

@@ -11,20 +11,18 @@ namespace wetbed::detail {
 
 namespace {
 
-const std::vector<Key> kFluidKeys = {
-    {"cells", true},   {"density", true},  {"viscosity", true},     {"every", true},
-    {"boundaries"},    {"void_fraction"},  {"guards"},              {"coupling"},
-    {"model"},         {"solver"},         {"initial_velocity"},    {"convection"}};
+const std::vector<Key> kFluidKeys = {{"cells", true}, {"density", true},    {"viscosity", true},
+                                     {"every", true}, {"boundaries"},       {"void_fraction"},
+                                     {"guards"},      {"coupling"},         {"model"},
+                                     {"solver"},      {"initial_velocity"}, {"convection"}};
 const std::vector<Key> kVoidKeys = {{"scheme", true}, {"smoothing"}, {"width"}};
 const std::vector<Key> kGuardKeys = {{"min_eps"}, {"max_drag_relaxation"}};
 const std::vector<Key> kSolverKeys = {{"linear_solver"}, {"tolerance"}, {"max_iterations"}};
-const std::vector<Key> kFaceObjKeys = {{"type", true}, {"patches"}, {"velocity"}, {"rest"},
-                                       {"pressure"}};
+const std::vector<Key> kFaceObjKeys = {{"type", true}, {"patches"}, {"velocity"}, {"rest"}, {"pressure"}};
 const std::vector<Key> kScheduleKeys = {{"ramp", true}};
 
 const std::vector<std::string> kFaces = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
-const std::vector<std::string> kFaceKinds = {"no_slip", "free_slip", "pressure_outlet",
-                                             "velocity_inlet"};
+const std::vector<std::string> kFaceKinds = {"no_slip", "free_slip", "pressure_outlet", "velocity_inlet"};
 const std::vector<std::string> kWallKinds = {"no_slip", "free_slip"};
 const std::vector<std::string> kSchemes = {"pcm", "divided", "smoothed"};
 const std::vector<std::string> kSmoothings = {"gaussian", "diffusion"};
@@ -76,7 +74,8 @@ CflParts cfl_parts(const FluidScene &f) {
   c.umax = std::hypot(f.initial_velocity[0], f.initial_velocity[1], f.initial_velocity[2]);
   c.umax = std::max(c.umax, gas::max_inlet_speed(f.gas));
   c.dxmin = HUGE_VAL;
-  for (std::size_t k = 0; k < 3; ++k) c.dxmin = std::min(c.dxmin, (f.gas.hi[k] - f.gas.lo[k]) / f.gas.cells[k]);
+  for (std::size_t k = 0; k < 3; ++k)
+    c.dxmin = std::min(c.dxmin, (f.gas.hi[k] - f.gas.lo[k]) / f.gas.cells[k]);
   return c;
 }
 
@@ -108,15 +107,29 @@ class FluidResolver {
     } else {
       ok = false;
     }
-    if (auto rho = c_.number(fl, "density", Bound::positive())) g.density = *rho; else ok = false;
-    if (auto mu = c_.number(fl, "viscosity", Bound::positive())) g.viscosity = *mu; else ok = false;
-    if (auto e = c_.integer(fl, "every", {1, 1e9})) f.every = static_cast<int>(*e); else ok = false;
+    if (auto rho = c_.number(fl, "density", Bound::positive()))
+      g.density = *rho;
+    else
+      ok = false;
+    if (auto mu = c_.number(fl, "viscosity", Bound::positive()))
+      g.viscosity = *mu;
+    else
+      ok = false;
+    if (auto e = c_.integer(fl, "every", {1, 1e9}))
+      f.every = static_cast<int>(*e);
+    else
+      ok = false;
     if (const json *v = fl.get("coupling")) {
-      if (auto s = one_of(c_, *v, fl.at("coupling"), kCouplings)) f.semi_implicit = *s == "semi_implicit";
-      else ok = false;
+      if (auto s = one_of(c_, *v, fl.at("coupling"), kCouplings))
+        f.semi_implicit = *s == "semi_implicit";
+      else
+        ok = false;
     }
     if (const json *v = fl.get("model")) {
-      if (auto s = one_of(c_, *v, fl.at("model"), kModels)) g.model = (*s)[0]; else ok = false;
+      if (auto s = one_of(c_, *v, fl.at("model"), kModels))
+        g.model = (*s)[0];
+      else
+        ok = false;
     }
     if (auto v = c_.vec3(fl, "initial_velocity")) f.initial_velocity = *v;
     if (auto b = c_.boolean(fl, "convection")) g.convection = *b;
@@ -135,15 +148,22 @@ class FluidResolver {
     if (!so) return !fl.has("solver");
     bool ok = true;
     if (const json *v = so.get("linear_solver")) {
-      if (auto s = one_of(c_, *v, so.at("linear_solver"), kLinearSolvers)) g.linear_solver = *s;
-      else ok = false;
+      if (auto s = one_of(c_, *v, so.at("linear_solver"), kLinearSolvers))
+        g.linear_solver = *s;
+      else
+        ok = false;
     }
     if (so.has("tolerance")) {
-      if (auto t = c_.number(so, "tolerance", {0, 1, true, true})) g.tolerance = *t; else ok = false;
+      if (auto t = c_.number(so, "tolerance", {0, 1, true, true}))
+        g.tolerance = *t;
+      else
+        ok = false;
     }
     if (so.has("max_iterations")) {
-      if (auto n = c_.integer(so, "max_iterations", {1, 1e7})) g.max_iterations = static_cast<int>(*n);
-      else ok = false;
+      if (auto n = c_.integer(so, "max_iterations", {1, 1e7}))
+        g.max_iterations = static_cast<int>(*n);
+      else
+        ok = false;
     }
     return ok;
   }
@@ -156,7 +176,9 @@ class FluidResolver {
       auto s = one_of(c_, *v, p, kSchemes);
       if (!s) return false;
       if (*s == "smoothed") {
-        c_.error(p, v, "the smoothed scheme needs a width: write {\"scheme\": \"smoothed\", \"smoothing\": \"gaussian\"|\"diffusion\", \"width\": METRES}");
+        c_.error(p, v,
+                 "the smoothed scheme needs a width: write {\"scheme\": \"smoothed\", \"smoothing\": "
+                 "\"gaussian\"|\"diffusion\", \"width\": METRES}");
         return false;
       }
       f.scheme = *s == "pcm" ? FluidScene::VoidScheme::pcm : FluidScene::VoidScheme::divided;
@@ -177,7 +199,8 @@ class FluidResolver {
       }
       if (!vo.has("width")) {
         c_.error(vo.at("width"), nullptr,
-                 "missing required key 'width' for the smoothed scheme (m: the Gaussian standard deviation or the diffusion length)");
+                 "missing required key 'width' for the smoothed scheme (m: the Gaussian standard deviation "
+                 "or the diffusion length)");
         ok = false;
       } else if (auto w = c_.number(vo, "width", Bound::positive())) {
         f.smoothing_width = *w;
@@ -200,11 +223,16 @@ class FluidResolver {
     if (!go) return !fl.has("guards");
     bool ok = true;
     if (go.has("min_eps")) {
-      if (auto e = c_.number(go, "min_eps", {0, 1, true, true})) f.min_eps = *e; else ok = false;
+      if (auto e = c_.number(go, "min_eps", {0, 1, true, true}))
+        f.min_eps = *e;
+      else
+        ok = false;
     }
     if (go.has("max_drag_relaxation")) {
-      if (auto r = c_.number(go, "max_drag_relaxation", Bound::positive())) f.max_drag_relaxation = *r;
-      else ok = false;
+      if (auto r = c_.number(go, "max_drag_relaxation", Bound::positive()))
+        f.max_drag_relaxation = *r;
+      else
+        ok = false;
     }
     return ok;
   }
@@ -223,7 +251,10 @@ class FluidResolver {
     bool ok = true;
     gas::FaceKind walls = gas::FaceKind::no_slip;
     if (const json *w = bo.get("walls")) {
-      if (auto s = one_of(c_, *w, bo.at("walls"), kWallKinds)) walls = kind_of(*s); else ok = false;
+      if (auto s = one_of(c_, *w, bo.at("walls"), kWallKinds))
+        walls = kind_of(*s);
+      else
+        ok = false;
     }
     for (std::size_t fi = 0; fi < 6; ++fi) {
       gas::FaceBC &bc = g.faces[fi];
@@ -241,8 +272,10 @@ class FluidResolver {
       for (const auto &pt : bc.patches) inflow += pt.velocity * (pt.hi[0] - pt.lo[0]) * (pt.hi[1] - pt.lo[1]);
     }
     if (inflow > 0 && !outlet) {
-      c_.error(bo.path, nullptr, "the inlets bring " + num_text(inflow) +
-                                     " m^3/s of gas but no face is a pressure_outlet: the incompressible gas has nowhere to go");
+      c_.error(
+          bo.path, nullptr,
+          "the inlets bring " + num_text(inflow) +
+              " m^3/s of gas but no face is a pressure_outlet: the incompressible gas has nowhere to go");
       return false;
     }
     return true;
@@ -253,7 +286,10 @@ class FluidResolver {
       auto s = one_of(c_, v, p, kFaceKinds);
       if (!s) return false;
       if (*s == "velocity_inlet") {
-        c_.error(p, &v, "a velocity_inlet needs its velocity: write [{PATCH}, ...] or {\"type\": \"velocity_inlet\", \"velocity\": M_PER_S} or {\"type\": \"velocity_inlet\", \"patches\": [...]}");
+        c_.error(
+            p, &v,
+            "a velocity_inlet needs its velocity: write [{PATCH}, ...] or {\"type\": \"velocity_inlet\", "
+            "\"velocity\": M_PER_S} or {\"type\": \"velocity_inlet\", \"patches\": [...]}");
         return false;
       }
       bc.kind = kind_of(*s);
@@ -282,14 +318,22 @@ class FluidResolver {
     only_for("pressure", "pressure_outlet");
     if (!ok) return false;
     if (bc.kind == gas::FaceKind::pressure_outlet && o.has("pressure")) {
-      if (auto pr = c_.number(o, "pressure")) bc.pressure = *pr; else return false;
+      if (auto pr = c_.number(o, "pressure"))
+        bc.pressure = *pr;
+      else
+        return false;
     }
     if (bc.kind != gas::FaceKind::velocity_inlet) return true;
     if (const json *r = o.get("rest")) {
-      if (auto s = one_of(c_, *r, o.at("rest"), kWallKinds)) bc.rest = kind_of(*s); else return false;
+      if (auto s = one_of(c_, *r, o.at("rest"), kWallKinds))
+        bc.rest = kind_of(*s);
+      else
+        return false;
     }
     if (o.has("patches") == o.has("velocity")) {
-      c_.error(p, &v, "a velocity_inlet takes either \"velocity\" (the whole face) or \"patches\", exactly one of them");
+      c_.error(
+          p, &v,
+          "a velocity_inlet takes either \"velocity\" (the whole face) or \"patches\", exactly one of them");
       return false;
     }
     if (o.has("velocity")) {
@@ -297,8 +341,10 @@ class FluidResolver {
       if (!inlet_velocity(*o.get("velocity"), o.at("velocity"), whole)) return false;
       const auto ax = tangential_axes(fi / 2);
       for (int t = 0; t < 2; ++t) {
-        whole.lo[static_cast<std::size_t>(t)] = s_.domain.lo[static_cast<std::size_t>(ax[static_cast<std::size_t>(t)])];
-        whole.hi[static_cast<std::size_t>(t)] = s_.domain.hi[static_cast<std::size_t>(ax[static_cast<std::size_t>(t)])];
+        whole.lo[static_cast<std::size_t>(t)] =
+            s_.domain.lo[static_cast<std::size_t>(ax[static_cast<std::size_t>(t)])];
+        whole.hi[static_cast<std::size_t>(t)] =
+            s_.domain.hi[static_cast<std::size_t>(ax[static_cast<std::size_t>(t)])];
       }
       bc.patches = {whole};
       return true;
@@ -319,7 +365,8 @@ class FluidResolver {
     bool ok = true;
     for (std::size_t i = 0; i < v.size(); ++i) {
       const std::string pp = path_index(p, i);
-      Obj po = c_.object(&v[i], pp, keys, std::string("for a patch of face ") + kFaces[static_cast<std::size_t>(fi)]);
+      Obj po = c_.object(&v[i], pp, keys,
+                         std::string("for a patch of face ") + kFaces[static_cast<std::size_t>(fi)]);
       if (!po) {
         ok = false;
         continue;
@@ -341,8 +388,9 @@ class FluidResolver {
         const double lo = (*r)[0].get<double>(), hi = (*r)[1].get<double>();
         const double tol = 1e-12 * (dhi - dlo);
         if (!(hi > lo) || lo < dlo - tol || hi > dhi + tol) {
-          c_.error(rp, r, std::string("must satisfy ") + num_text(dlo) + " <= lo < hi <= " + num_text(dhi) +
-                              " (the domain's " + axis_name(ax[t]) + " extent)");
+          c_.error(rp, r,
+                   std::string("must satisfy ") + num_text(dlo) + " <= lo < hi <= " + num_text(dhi) +
+                       " (the domain's " + axis_name(ax[t]) + " extent)");
           ok = false;
           continue;
         }
@@ -404,8 +452,9 @@ class FluidResolver {
         continue;
       }
       if (!pt.ramp.empty() && !(*t > pt.ramp.back()[0])) {
-        c_.error(path_index(pp, 0), &e[0], "the times of a schedule must increase strictly: the previous point is at " +
-                                               num_text(pt.ramp.back()[0]) + " s");
+        c_.error(path_index(pp, 0), &e[0],
+                 "the times of a schedule must increase strictly: the previous point is at " +
+                     num_text(pt.ramp.back()[0]) + " s");
         ok = false;
         continue;
       }
@@ -447,10 +496,14 @@ json velocity_json(const gas::InletPatch &pt) {
 
 const char *kind_text(gas::FaceKind k) {
   switch (k) {
-    case gas::FaceKind::no_slip: return "no_slip";
-    case gas::FaceKind::free_slip: return "free_slip";
-    case gas::FaceKind::pressure_outlet: return "pressure_outlet";
-    case gas::FaceKind::velocity_inlet: return "velocity_inlet";
+    case gas::FaceKind::no_slip:
+      return "no_slip";
+    case gas::FaceKind::free_slip:
+      return "free_slip";
+    case gas::FaceKind::pressure_outlet:
+      return "pressure_outlet";
+    case gas::FaceKind::velocity_inlet:
+      return "velocity_inlet";
   }
   return "?";
 }
@@ -479,8 +532,8 @@ json fluid_json(const FluidScene &f) {
   j["model"] = std::string(1, g.model);
   j["convection"] = g.convection;
   j["initial_velocity"] = {f.initial_velocity[0], f.initial_velocity[1], f.initial_velocity[2]};
-  j["solver"] = {{"linear_solver", g.linear_solver}, {"tolerance", g.tolerance},
-                 {"max_iterations", g.max_iterations}};
+  j["solver"] = {
+      {"linear_solver", g.linear_solver}, {"tolerance", g.tolerance}, {"max_iterations", g.max_iterations}};
   json vf = {{"scheme", f.scheme == FluidScene::VoidScheme::pcm       ? "pcm"
                         : f.scheme == FluidScene::VoidScheme::divided ? "divided"
                                                                       : "smoothed"}};

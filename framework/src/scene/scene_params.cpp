@@ -41,8 +41,8 @@ std::string with_unit(const std::string &msg, const wb_param &p) {
 }
 
 // One element of a number or integer parameter (also each element of a list).
-std::optional<json> check_scalar(const wb_param &p, bool integral, const json &v,
-                                 const std::string &path, Checker &c) {
+std::optional<json> check_scalar(const wb_param &p, bool integral, const json &v, const std::string &path,
+                                 Checker &c) {
   const Bound b = param_bound(p);
   // Type first without the bound, so the range message can carry the unit.
   if (integral) {
@@ -63,15 +63,15 @@ std::optional<json> check_scalar(const wb_param &p, bool integral, const json &v
   return v;
 }
 
-std::optional<json> check_param(const wb_param &p, const json &v, const std::string &path,
-                                Checker &c) {
+std::optional<json> check_param(const wb_param &p, const json &v, const std::string &path, Checker &c) {
   // A default of null means "unset" (e.g. wall_friction: the same as friction); null is
   // then also accepted when given, so a resolved scene reads back unchanged.
-  if (v.is_null() && p.default_json && json::parse(p.default_json, nullptr, false).is_null())
-    return v;
+  if (v.is_null() && p.default_json && json::parse(p.default_json, nullptr, false).is_null()) return v;
   switch (p.type) {
-    case WB_PARAM_NUMBER: return check_scalar(p, false, v, path, c);
-    case WB_PARAM_INTEGER: return check_scalar(p, true, v, path, c);
+    case WB_PARAM_NUMBER:
+      return check_scalar(p, false, v, path, c);
+    case WB_PARAM_INTEGER:
+      return check_scalar(p, true, v, path, c);
     case WB_PARAM_BOOL:
       if (!v.is_boolean()) {
         c.error(path, &v, "expected true or false, got " + detail::type_name(v));
@@ -86,8 +86,7 @@ std::optional<json> check_param(const wb_param &p, const json &v, const std::str
       const auto choices = split_choices(p.choices);
       const auto s = v.get<std::string>();
       if (!choices.empty() && std::find(choices.begin(), choices.end(), s) == choices.end()) {
-        c.error(path, &v,
-                "must be one of " + detail::join(choices) + detail::suggestion(s, choices));
+        c.error(path, &v, "must be one of " + detail::join(choices) + detail::suggestion(s, choices));
         return std::nullopt;
       }
       return v;
@@ -97,8 +96,8 @@ std::optional<json> check_param(const wb_param &p, const json &v, const std::str
       const bool integral = p.type == WB_PARAM_INTEGER_LIST;
       if (!v.is_array()) {
         c.error(path, &v,
-                std::string("expected an array of ") + (integral ? "integers" : "numbers") +
-                    ", got " + detail::type_name(v));
+                std::string("expected an array of ") + (integral ? "integers" : "numbers") + ", got " +
+                    detail::type_name(v));
         return std::nullopt;
       }
       json out = json::array();
@@ -112,16 +111,15 @@ std::optional<json> check_param(const wb_param &p, const json &v, const std::str
       return out;
     }
   }
-  c.error(path, &v, "the plugin declares an unknown parameter type " +
-                        std::to_string(static_cast<int>(p.type)));
+  c.error(path, &v,
+          "the plugin declares an unknown parameter type " + std::to_string(static_cast<int>(p.type)));
   return std::nullopt;
 }
 
 }  // namespace
 
-json validate_model_params(const wb_model_desc &desc, const json &given,
-                           const std::string &path, std::vector<Issue> &issues,
-                           const std::vector<std::string> &host_keys) {
+json validate_model_params(const wb_model_desc &desc, const json &given, const std::string &path,
+                           std::vector<Issue> &issues, const std::vector<std::string> &host_keys) {
   Checker c(issues);
   json out = json::object();
   const std::string model = desc.name ? desc.name : "?";
@@ -169,8 +167,7 @@ json validate_model_params(const wb_model_desc &desc, const json &given,
     try {
       def = json::parse(p.default_json);
     } catch (const json::exception &) {  // parse_error, or out_of_range for 1e400
-      c.error(ppath, nullptr,
-              "model '" + model + "' declares a default that is not JSON: " + p.default_json);
+      c.error(ppath, nullptr, "model '" + model + "' declares a default that is not JSON: " + p.default_json);
       continue;
     }
     std::vector<Issue> bad;

@@ -19,8 +19,7 @@ double LiquidSpec::initial_film(double r, std::size_t set_index) const {
 }
 
 namespace detail {
-Scene resolve_with(const json &scene, const PluginRegistry &registry,
-                   std::vector<Issue> issues);
+Scene resolve_with(const json &scene, const PluginRegistry &registry, std::vector<Issue> issues);
 }  // namespace detail
 
 namespace {
@@ -39,28 +38,25 @@ const std::vector<Key> kRootKeys = {
     {"schema_version", true}, {"description"}, {"plugins"},     {"domain", true},
     {"time", true},           {"gravity"},     {"neighbour"},   {"materials", true},
     {"particles", true},      {"walls"},       {"body_forces"}, {"effects", true},
-    {"checkpoint"}, {"fluid"}};
+    {"checkpoint"},           {"fluid"}};
 const std::vector<Key> kPluginsKeys = {{"search_paths"}};
 const std::vector<Key> kRegionKeys = {{"lo", true}, {"hi", true}};
 const std::vector<Key> kTimeKeys = {{"dt", true}, {"end", true}, {"allow_unstable"}};
 const std::vector<Key> kNeighbourKeys = {{"skin"}, {"sort_every"}};
 const std::vector<Key> kMaterialKeys = {{"density", true}, {"diameter", true}};
-const std::vector<Key> kRandomPackKeys = {{"material", true}, {"insert", true},
-                                          {"count", true},    {"region"},
-                                          {"seed"},           {"velocity"}};
-const std::vector<Key> kLatticeKeys = {{"material", true}, {"insert", true}, {"region"},
-                                       {"spacing"},        {"count"},        {"jitter"},
-                                       {"seed"},           {"velocity"}};
-const std::vector<Key> kListKeys = {{"material", true},     {"insert", true},
-                                    {"positions", true},    {"velocities"},
-                                    {"angular_velocities"}, {"diameters"}};
+const std::vector<Key> kRandomPackKeys = {{"material", true}, {"insert", true}, {"count", true},
+                                          {"region"},         {"seed"},         {"velocity"}};
+const std::vector<Key> kLatticeKeys = {{"material", true}, {"insert", true}, {"region"}, {"spacing"},
+                                       {"count"},          {"jitter"},       {"seed"},   {"velocity"}};
+const std::vector<Key> kListKeys = {{"material", true}, {"insert", true},       {"positions", true},
+                                    {"velocities"},     {"angular_velocities"}, {"diameters"}};
 const std::vector<Key> kWallKeys = {{"name", true}, {"plane"},    {"point"},
                                     {"normal"},     {"friction"}, {"outlet"}};
 const std::vector<Key> kBodyForceKeys = {{"region"}, {"acceleration", true}};
 const std::vector<Key> kCheckpointKeys = {{"every", true}, {"keep"}};
 const std::vector<Key> kEffectsKeys = {{"contact"}, {"cohesion"}, {"analysis"}, {"drag"}, {"shadow"}};
 const std::vector<Key> kLiquidKeys = {{"fraction", true}, {"reading"}, {"sets"},
-                                      {"split"},           {"share"},   {"bridge_volume"}};
+                                      {"split"},          {"share"},   {"bridge_volume"}};
 const std::vector<std::string> kLiquidReadings = {"volume_fraction", "v_over_r3"};
 const std::vector<std::string> kLiquidSplits = {"equal", "r3_weighted", "fixed"};
 const std::vector<Key> kContactKeys = {{"normal"}, {"tangential"}, {"rolling"}};
@@ -77,9 +73,12 @@ constexpr double kLatticeGap = 1.0001;
 
 const char *insert_name(ParticleSet::Insert m) {
   switch (m) {
-    case ParticleSet::Insert::RandomPack: return "random_pack";
-    case ParticleSet::Insert::Lattice: return "lattice";
-    case ParticleSet::Insert::List: return "list";
+    case ParticleSet::Insert::RandomPack:
+      return "random_pack";
+    case ParticleSet::Insert::Lattice:
+      return "lattice";
+    case ParticleSet::Insert::List:
+      return "list";
   }
   return "?";
 }
@@ -182,8 +181,7 @@ class Resolver {
   double smallest_diameter() const {
     double d = HUGE_VAL;
     for (const auto &set : s_.particles) {
-      if (auto it = mats_.find(set.material); it != mats_.end())
-        d = std::min(d, it->second.diameter);
+      if (auto it = mats_.find(set.material); it != mats_.end()) d = std::min(d, it->second.diameter);
       for (double di : set.diameters) d = std::min(d, di);
     }
     if (!std::isfinite(d))
@@ -239,14 +237,14 @@ class Resolver {
         const double tol = 1e-12 * (d.hi[k] - d.lo[k]);
         if ((*lo)[k] < d.lo[k] - tol) {
           c_.error(o.at("lo"), o.get("lo"),
-                   std::string("region outside the domain: ") + axis[k] + " = " +
-                       num_text((*lo)[k]) + " < domain.lo " + num_text(d.lo[k]));
+                   std::string("region outside the domain: ") + axis[k] + " = " + num_text((*lo)[k]) +
+                       " < domain.lo " + num_text(d.lo[k]));
           ok = false;
         }
         if ((*hi)[k] > d.hi[k] + tol) {
           c_.error(o.at("hi"), o.get("hi"),
-                   std::string("region outside the domain: ") + axis[k] + " = " +
-                       num_text((*hi)[k]) + " > domain.hi " + num_text(d.hi[k]));
+                   std::string("region outside the domain: ") + axis[k] + " = " + num_text((*hi)[k]) +
+                       " > domain.hi " + num_text(d.hi[k]));
           ok = false;
         }
       }
@@ -279,7 +277,8 @@ class Resolver {
 
   void particle_set(const json &e, const std::string &path) {
     if (!e.is_object()) {
-      c_.error(path, &e, "expected an object {\"material\": .., \"insert\": \"random_pack\"|\"lattice\"|\"list\", ..}");
+      c_.error(path, &e,
+               "expected an object {\"material\": .., \"insert\": \"random_pack\"|\"lattice\"|\"list\", ..}");
       any_particles_ = true;  // unknown: assume it would make particles
       return;
     }
@@ -303,8 +302,9 @@ class Resolver {
         set.insert = ParticleSet::Insert::List;
         keys = &kListKeys;
       } else {
-        c_.error(ipath, ins, "unknown insert mode '" + s + "'" + detail::suggestion(s, kInsertModes) +
-                                 " Allowed: " + detail::join(kInsertModes));
+        c_.error(ipath, ins,
+                 "unknown insert mode '" + s + "'" + detail::suggestion(s, kInsertModes) +
+                     " Allowed: " + detail::join(kInsertModes));
       }
     }
 
@@ -317,11 +317,11 @@ class Resolver {
         mat = &it->second;
       } else if (std::find(known_material_names_.begin(), known_material_names_.end(), *name) ==
                  known_material_names_.end()) {
-        c_.error(o.at("material"), o.get("material"),
-                 "unknown material '" + *name + "'" +
-                     detail::suggestion(*name, known_material_names_) + " Defined: " +
-                     (known_material_names_.empty() ? std::string("none")
-                                                    : detail::join(known_material_names_)));
+        c_.error(
+            o.at("material"), o.get("material"),
+            "unknown material '" + *name + "'" + detail::suggestion(*name, known_material_names_) +
+                " Defined: " +
+                (known_material_names_.empty() ? std::string("none") : detail::join(known_material_names_)));
       }
     } else if (!e.contains("material")) {
       if (!keys) c_.error(path_key(path, "material"), nullptr, "missing required key 'material'");
@@ -334,9 +334,15 @@ class Resolver {
     set.region = s_.domain;
 
     switch (set.insert) {
-      case ParticleSet::Insert::RandomPack: random_pack(o, set, mat); break;
-      case ParticleSet::Insert::Lattice: lattice(o, set, mat); break;
-      case ParticleSet::Insert::List: list(o, set); break;
+      case ParticleSet::Insert::RandomPack:
+        random_pack(o, set, mat);
+        break;
+      case ParticleSet::Insert::Lattice:
+        lattice(o, set, mat);
+        break;
+      case ParticleSet::Insert::List:
+        list(o, set);
+        break;
     }
     s_.particles.push_back(std::move(set));
   }
@@ -407,9 +413,9 @@ class Resolver {
     if (*count > 0 || sites > 0) any_particles_ = true;
     if (static_cast<double>(*count) > sites)
       c_.error(o.at("count"), o.get("count"),
-               "count " + std::to_string(*count) + " exceeds the " + num_text(sites) +
-                   " lattice sites (" + num_text(n[0]) + " x " + num_text(n[1]) + " x " +
-                   num_text(n[2]) + ") in the region at spacing " + num_text(s) + " m");
+               "count " + std::to_string(*count) + " exceeds the " + num_text(sites) + " lattice sites (" +
+                   num_text(n[0]) + " x " + num_text(n[1]) + " x " + num_text(n[2]) +
+                   ") in the region at spacing " + num_text(s) + " m");
   }
 
   void list(const Obj &o, ParticleSet &set) {
@@ -421,8 +427,7 @@ class Resolver {
         const std::string p = path_index(o.at("positions"), i);
         auto x = c_.vec3((*pos)[i], p);
         if (!x) continue;
-        if (domain_ok_ && !inside_domain(*x))
-          c_.error(p, &(*pos)[i], "position outside the domain");
+        if (domain_ok_ && !inside_domain(*x)) c_.error(p, &(*pos)[i], "position outside the domain");
         set.positions.push_back(*x);
       }
     }
@@ -430,8 +435,8 @@ class Resolver {
     auto same_length = [&](const char *key, const json *a) {
       if (pos && a && a->size() != n)
         c_.error(o.at(key), nullptr,
-                 std::string(key) + " has " + std::to_string(a->size()) +
-                     " entries but positions has " + std::to_string(n));
+                 std::string(key) + " has " + std::to_string(a->size()) + " entries but positions has " +
+                     std::to_string(n));
     };
     for (const char *key : {"velocities", "angular_velocities"}) {
       const json *a = c_.array(o.get(key), o.at(key));
@@ -694,8 +699,8 @@ class Resolver {
       for (std::size_t k = 0; k < allowed.size(); ++k)
         if (*s == allowed[k]) return static_cast<int>(k);
       c_.error(l.at(key), l.get(key),
-               "unknown value '" + *s + "'" + detail::suggestion(*s, allowed) + " Allowed: " +
-                   detail::join(allowed));
+               "unknown value '" + *s + "'" + detail::suggestion(*s, allowed) +
+                   " Allowed: " + detail::join(allowed));
       return 0;
     };
     q.reading = static_cast<LiquidSpec::Reading>(pick("reading", kLiquidReadings));
@@ -714,8 +719,8 @@ class Resolver {
     if (const json *a = c_.array(l.get("sets"), l.at("sets"))) {
       if (a->size() != s_.particles.size())
         c_.error(l.at("sets"), a,
-                 "one liquid content per particle set: " + std::to_string(s_.particles.size()) +
-                     " sets, " + std::to_string(a->size()) + " values");
+                 "one liquid content per particle set: " + std::to_string(s_.particles.size()) + " sets, " +
+                     std::to_string(a->size()) + " values");
       for (std::size_t i = 0; i < a->size() && i < q.per_set.size(); ++i)
         if (auto f = c_.number((*a)[i], path_index(l.at("sets"), i), Bound::non_negative()))
           q.per_set[i] = *f;
@@ -790,15 +795,15 @@ json resolved_json(const Scene &s) {
   for (const auto &p : s.particles) j["particles"].push_back(set_json(p));
   j["walls"] = json::array();
   for (const auto &w : s.walls) {
-    json wj = {{"name", w.name}, {"point", vec_json(w.point)}, {"normal", vec_json(w.normal)},
-               {"outlet", w.outlet}};
+    json wj = {
+        {"name", w.name}, {"point", vec_json(w.point)}, {"normal", vec_json(w.normal)}, {"outlet", w.outlet}};
     if (w.friction) wj["friction"] = *w.friction;
     j["walls"].push_back(wj);
   }
   j["body_forces"] = json::array();
   for (const auto &b : s.body_forces)
-    j["body_forces"].push_back({{"region", region_json(b.region)},
-                                {"acceleration", vec_json(b.acceleration)}});
+    j["body_forces"].push_back(
+        {{"region", region_json(b.region)}, {"acceleration", vec_json(b.acceleration)}});
 
   json effects = json::object();
   json models = json::array();
@@ -854,8 +859,7 @@ json resolved_json(const Scene &s) {
 }  // namespace
 
 namespace detail {
-Scene resolve_with(const json &scene, const PluginRegistry &registry,
-                   std::vector<Issue> issues) {
+Scene resolve_with(const json &scene, const PluginRegistry &registry, std::vector<Issue> issues) {
   Resolver r(registry, issues);
   Scene s = r.run(scene);
   if (!issues.empty()) throw InputError(std::move(issues));

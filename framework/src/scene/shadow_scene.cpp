@@ -63,7 +63,9 @@ std::optional<ShadowBins> bins(const Obj &sh, const char *key, Checker &c, const
     return ok ? std::optional<ShadowBins>(b) : std::nullopt;
   }
   if (!v->is_object()) {
-    c.error(path, v, "expected bin edges [e0, e1, ...] or {\"n\": N, \"lo\": x, \"hi\": y, \"spacing\": \"linear\"|\"log\"}");
+    c.error(path, v,
+            "expected bin edges [e0, e1, ...] or {\"n\": N, \"lo\": x, \"hi\": y, \"spacing\": "
+            "\"linear\"|\"log\"}");
     return std::nullopt;
   }
   Obj o = c.object(v, path, kBinKeys);
@@ -134,7 +136,8 @@ std::optional<ShadowScene> resolve_shadow(const Obj &effects, Checker &c, const 
     ok = false;
   }
   if (sh.has("cohesion") && !driving_cohesion) {
-    c.error(sh.at("cohesion"), sh.get("cohesion"), "shadow bridge laws need a driving one (effects.cohesion)");
+    c.error(sh.at("cohesion"), sh.get("cohesion"),
+            "shadow bridge laws need a driving one (effects.cohesion)");
     ok = false;
   }
   s.drag = models(sh, "drag", WB_STAGE_DRAG, c, model);
@@ -162,12 +165,8 @@ json shadow_json(const ShadowScene &s) {
     }
     return a;
   };
-  json j = {{"start", s.start},
-            {"every", s.every},
-            {"eps_bins", s.eps.edges},
-            {"re_bins", s.re.edges},
-            {"gap_bins", s.gap.edges},
-            {"volume_bins", s.volume.edges}};
+  json j = {{"start", s.start},      {"every", s.every},        {"eps_bins", s.eps.edges},
+            {"re_bins", s.re.edges}, {"gap_bins", s.gap.edges}, {"volume_bins", s.volume.edges}};
   if (!s.drag.empty()) j["drag"] = list(s.drag);
   if (!s.cohesion.empty()) j["cohesion"] = list(s.cohesion);
   return j;

@@ -34,8 +34,7 @@ const wb_model_desc kModels[] = {
     wb::sdk::pair_model<ThrowsInCreate>(WB_STAGE_CONTACT_NORMAL, "throws_in_create", "1.0.0",
                                         "test model: throws in its constructor", kParams),
     wb::sdk::pair_model<FailsInCompute>(WB_STAGE_CONTACT_NORMAL, "fails_in_compute", "1.0.0",
-                                        "test model: fails for pairs with a positive gap",
-                                        kParams),
+                                        "test model: fails for pairs with a positive gap", kParams),
 };
 
 }  // namespace

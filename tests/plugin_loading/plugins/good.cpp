@@ -57,10 +57,9 @@ const wb_param kProbeParams[] = {
 };
 
 const wb_model_desc kModels[] = {
-    wb::sdk::pair_model<Spring>(WB_STAGE_CONTACT_NORMAL, "loader_test_spring", "1.2.3",
-                                kSpringDoc, kSpringParams, WB_FIELD_LIQUID, 2, kSpringKnobs, 1),
-    wb::sdk::analysis_model<Probe>("loader_test_probe", "0.1.0", "reports {\"n\": n}",
-                                   kProbeParams),
+    wb::sdk::pair_model<Spring>(WB_STAGE_CONTACT_NORMAL, "loader_test_spring", "1.2.3", kSpringDoc,
+                                kSpringParams, WB_FIELD_LIQUID, 2, kSpringKnobs, 1),
+    wb::sdk::analysis_model<Probe>("loader_test_probe", "0.1.0", "reports {\"n\": n}", kProbeParams),
 };
 
 }  // namespace

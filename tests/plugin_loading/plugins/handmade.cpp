@@ -78,17 +78,20 @@ const wb_model_desc kModels[] = {
 #endif
 };
 
-const wb_plugin_desc kDesc = {WB_ABI_MAJOR,
+const wb_plugin_desc kDesc = {
+    WB_ABI_MAJOR,
 #if defined(WB_TEST_DESC_ABI_MISMATCH)
-                              WB_ABI_MINOR + 1,  // differs from the stamp
+    WB_ABI_MINOR + 1,  // differs from the stamp
 #else
-                              WB_ABI_MINOR,
+    WB_ABI_MINOR,
 #endif
-                              WB_TEST_FAMILY, kModels, sizeof kModels / sizeof kModels[0],
+    WB_TEST_FAMILY,
+    kModels,
+    sizeof kModels / sizeof kModels[0],
 #if defined(WB_TEST_DESC_SIZE_ZERO)
-                              0  // no stride: refused
+    0  // no stride: refused
 #else
-                              sizeof(wb_model_desc)
+    sizeof(wb_model_desc)
 #endif
 };
 
@@ -114,8 +117,8 @@ extern "C" const wb_abi_stamp wb_test_stamp = {
     WB_ABI_MAJOR, WB_ABI_MINOR, "arch=fake;ptr=8;endian=le;double=8|compiler=gcc-0;glibcxx11abi=1"
 #elif defined(WB_TEST_STAMP_SOFT_FINGERPRINT)
     WB_ABI_MAJOR, WB_ABI_MINOR,
-    "arch=" WB_FP_ARCH ";ptr=" WB_STR_(__SIZEOF_POINTER__) ";endian=" WB_FP_ENDIAN
-    ";double=" WB_STR_(__SIZEOF_DOUBLE__) "|compiler=othercc-99;glibcxx11abi=1"
+    "arch=" WB_FP_ARCH ";ptr=" WB_STR_(__SIZEOF_POINTER__) ";endian=" WB_FP_ENDIAN ";double=" WB_STR_(
+        __SIZEOF_DOUBLE__) "|compiler=othercc-99;glibcxx11abi=1"
 #else
     WB_ABI_MAJOR, WB_ABI_MINOR, WB_BUILD_FINGERPRINT
 #endif

@@ -19,9 +19,14 @@ class TestDrag {
   void compute(wb_particle_batch &b) const {
     for (size_t q = 0; q < b.n; ++q) {
       switch (mode_) {
-        case 1: b.f_hat[q] = 1.0 / b.eps[q]; break;
-        case 2: b.f_hat[q] = value_ * (1.0 + b.re[q] / 24.0); break;
-        default: b.f_hat[q] = value_;
+        case 1:
+          b.f_hat[q] = 1.0 / b.eps[q];
+          break;
+        case 2:
+          b.f_hat[q] = value_ * (1.0 + b.re[q] / 24.0);
+          break;
+        default:
+          b.f_hat[q] = value_;
       }
     }
   }

@@ -30,9 +30,7 @@ class TestBridge {
         mu_(p.number("viscosity")),
         smin_(p.number("min_gap")) {}
 
-  double bridge_range(double, double, double volume) const {
-    return (1 + 0.5 * theta_) * std::cbrt(volume);
-  }
+  double bridge_range(double, double, double volume) const { return (1 + 0.5 * theta_) * std::cbrt(volume); }
 
   void compute(const wb_pair_batch &b) const {
     const double cos_t = std::cos(theta_);

@@ -149,7 +149,7 @@ std::string file_name(std::uint64_t step);
 void write(const std::string &out_dir, std::uint64_t step, const std::string &bytes, int keep);
 
 struct Loaded {
-  std::string path;                  // the checkpoint used
+  std::string path;  // the checkpoint used
   Sections sections;
   std::vector<std::string> skipped;  // newer files that could not be used, with why
 };

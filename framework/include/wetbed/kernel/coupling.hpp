@@ -71,8 +71,7 @@ struct Grid {
 // keeps its whole volume inside).
 class Kernel {
  public:
-  Kernel(const Grid &g, FluidScene::VoidScheme scheme, FluidScene::Smoothing smoothing,
-         double width);
+  Kernel(const Grid &g, FluidScene::VoidScheme scheme, FluidScene::Smoothing smoothing, double width);
   // Weights for the current positions.
   void build(const ParticleStore &p);
   // Cell field (size cells) from particle values: out_c += sum_p w_pc q_p (then diffused).
@@ -85,12 +84,14 @@ class Kernel {
   void distribute(std::span<const double> q, std::span<double> out) const;
   // Up to 8 fields in one pass over the weights (out[k] from q[k]), bitwise the same as
   // one distribute per field (each cell receives its terms in the same order).
-  void distribute_fields(std::span<const std::span<const double>> q, std::span<const std::span<double>> out) const;
+  void distribute_fields(std::span<const std::span<const double>> q,
+                         std::span<const std::span<double>> out) const;
   // Particle values from a cell field: q_p = sum_c w_pc f_c (the field diffused first).
   void interpolate(std::span<const double> field, std::span<double> q) const;
   // Up to 8 fields in one pass over the weights (out[k] from fields[k]), bitwise the same
   // as one interpolate per field.
-  void interpolate_fields(std::span<const std::span<const double>> fields, std::span<const std::span<double>> out) const;
+  void interpolate_fields(std::span<const std::span<const double>> fields,
+                          std::span<const std::span<double>> out) const;
   const Grid &grid() const { return g_; }
   std::size_t entries() const { return cell_.size(); }  // weights stored
   int diffusion_steps() const { return steps_; }
@@ -114,7 +115,7 @@ class Kernel {
   std::array<double, 3> alpha_{};  // per step and axis: D dt / dx^2
   std::vector<std::uint32_t> start_, cell_;
   std::vector<double> w_;
-  std::vector<BuildBuffer> part_;       // build: one per thread
+  std::vector<BuildBuffer> part_;         // build: one per thread
   std::vector<std::size_t> part_offset_;  // build: each thread's first entry in cell_
   mutable std::vector<double> tmp_;
   mutable std::vector<double> chunk_sums_;  // distribute: chunks x fields x cells
@@ -122,12 +123,12 @@ class Kernel {
 
 // What the guards altered, cumulative over the run (never silent: summary.json).
 struct GuardCounts {
-  std::uint64_t eps_cells_raised = 0;   // cell updates raised to min_eps
-  double eps_volume_removed = 0;        // m^3 of solid volume removed (summed over gas steps)
-  double eps_volume_max_fraction = 0;   // largest share of the solid volume removed in one step
-  std::uint64_t drag_clipped = 0;       // particle updates whose K was clipped
-  double drag_force_removed = 0;        // N, sum over clipped updates of |F_unclipped - F|
-  double drag_max_fraction = 0;         // largest K_clipped/K share removed, one particle
+  std::uint64_t eps_cells_raised = 0;  // cell updates raised to min_eps
+  double eps_volume_removed = 0;       // m^3 of solid volume removed (summed over gas steps)
+  double eps_volume_max_fraction = 0;  // largest share of the solid volume removed in one step
+  std::uint64_t drag_clipped = 0;      // particle updates whose K was clipped
+  double drag_force_removed = 0;       // N, sum over clipped updates of |F_unclipped - F|
+  double drag_max_fraction = 0;        // largest K_clipped/K share removed, one particle
 };
 
 // The gas fields the particle side reads (cell-centred, size cells).

@@ -14,9 +14,9 @@ enum ExitCode { kExitOk = 0, kExitInvalidInput = 2, kExitNonFinite = 3, kExitRun
 
 // One problem found in a scene: where, what was there, what is allowed.
 struct Issue {
-  std::string path;     // JSON path, e.g. "effects.contact.normal.restitution"
-  std::string value;    // offending value as JSON text ("" when missing)
-  std::string message;  // what is wrong and what is allowed (incl. "did you mean")
+  std::string path;         // JSON path, e.g. "effects.contact.normal.restitution"
+  std::string value;        // offending value as JSON text ("" when missing)
+  std::string message;      // what is wrong and what is allowed (incl. "did you mean")
   std::string str() const;  // "path: message (got value)"
 };
 

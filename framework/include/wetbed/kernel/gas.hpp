@@ -65,8 +65,8 @@ enum class FaceId { x_min = 0, x_max, y_min, y_max, z_min, z_max };
 struct GasSettings {
   std::array<int, 3> cells{1, 1, 1};
   std::array<double, 3> lo{0, 0, 0}, hi{1, 1, 1};
-  double density = 1.2;      // kg/m^3
-  double viscosity = 1.8e-5; // Pa s
+  double density = 1.2;       // kg/m^3
+  double viscosity = 1.8e-5;  // Pa s
   std::array<double, 3> gravity{0, 0, -9.81};
   std::array<FaceBC, 6> faces{};  // indexed by FaceId
   // Anderson-Jackson model A (pressure gradient shared: -eps grad p on the gas, -V_p grad p
@@ -75,7 +75,7 @@ struct GasSettings {
   std::string linear_solver = "cg";  // "cg" (preconditioned CG) or "bicgstab"
   double tolerance = 1e-8;           // relative residual of the pressure equation
   int max_iterations = 500;
-  bool convection = true;            // false: Stokes flow (tests)
+  bool convection = true;  // false: Stokes flow (tests)
   // Additions (gas engineer): the implicit momentum predictor's linear solves (BiCGSTAB,
   // one per velocity component) and the JSON path prefix used in InputError issues (the
   // scene object these settings came from).
@@ -96,10 +96,11 @@ double max_inlet_speed(const GasSettings &s);
 
 // What one advance did, for the timing table and summary.json.
 struct StepReport {
-  int iterations = 0;         // pressure solver iterations
-  double residual = 0;        // final relative residual
-  double max_divergence = 0;  // max |d(eps)/dt + div(eps u)| * cell volume / (face area * |u|max), dimensionless
-  double cfl = 0;             // max |u| dt / dx over the faces
+  int iterations = 0;   // pressure solver iterations
+  double residual = 0;  // final relative residual
+  double max_divergence =
+      0;           // max |d(eps)/dt + div(eps u)| * cell volume / (face area * |u|max), dimensionless
+  double cfl = 0;  // max |u| dt / dx over the faces
   // Additions: the momentum predictor (sum of the three components' iterations, the
   // largest of their final relative residuals).
   int momentum_iterations = 0;
@@ -127,8 +128,8 @@ class GasSolver {
   // volume: force on the gas = s - k * u (k >= 0 in kg m^-3 s^-1, s in N/m^3). Explicit
   // coupling passes k = 0 and s = -(sum of drag on the cell's particles)/V_cell;
   // semi-implicit passes k = sum K_p / V_cell and s = sum K_p v_p / V_cell.
-  void set_exchange(std::span<const double> k, std::span<const double> sx,
-                    std::span<const double> sy, std::span<const double> sz);
+  void set_exchange(std::span<const double> k, std::span<const double> sx, std::span<const double> sy,
+                    std::span<const double> sz);
   // One gas step of length dt. Throws NonFiniteError naming the cell if the result is
   // not finite, SolverError (errors.hpp) if the pressure solve does not converge.
   StepReport advance(double dt);

@@ -36,9 +36,9 @@ struct PairRows {
 };
 
 struct NeighbourSettings {
-  double skin = 0;         // m
-  double range = 0;        // largest interaction range beyond contact (m), 0 when dry
-  double max_radius = 0;   // largest particle radius (cell size)
+  double skin = 0;        // m
+  double range = 0;       // largest interaction range beyond contact (m), 0 when dry
+  double max_radius = 0;  // largest particle radius (cell size)
   // Liquid bridges: pairs without a bridge enter the list within near_range + skin; a
   // pair whose history slot `bridge_slot` holds a bridge (> 0) stays in the list at any
   // distance (the kernel ruptures bridges beyond `range` before each build), so the wet
@@ -51,8 +51,7 @@ struct NeighbourSettings {
 
 class NeighbourList {
  public:
-  void configure(const NeighbourSettings &s, std::size_t hist_stride_pairs,
-                 std::size_t hist_stride_walls);
+  void configure(const NeighbourSettings &s, std::size_t hist_stride_pairs, std::size_t hist_stride_walls);
 
   // Full rebuild. `order` (may be null) says that particle k now was particle order[k]
   // at the last build (re-sort or removal): history is carried over accordingly.
@@ -120,7 +119,7 @@ class NeighbourList {
   double inv_h_[3] = {0, 0, 0};
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
   std::vector<double> bx_, by_, bz_, br_;  // positions and radii in cell order
-  std::vector<std::uint64_t> bid_;        // ids in cell order
+  std::vector<std::uint64_t> bid_;         // ids in cell order
   // per-thread scratch of the build, kept so that it is not regrown every build
   std::vector<std::vector<std::uint32_t>> tcol_, twall_, tbuf_;
   std::vector<std::uint32_t> count_, wcount_;

@@ -37,19 +37,32 @@ struct ParticleStore {
   // Every double column by name, for checkpoints: a column added above belongs here too
   // (a checkpoint then carries it, and resuming checks that it is there).
   std::vector<std::pair<const char *, std::vector<double> *>> double_columns() {
-    std::vector<std::pair<const char *, std::vector<double> *>> c = {
-        {"x", &x},   {"y", &y},   {"z", &z},   {"vx", &vx}, {"vy", &vy},
-        {"vz", &vz}, {"wx", &wx}, {"wy", &wy}, {"wz", &wz}, {"fx", &fx},
-        {"fy", &fy}, {"fz", &fz}, {"tx", &tx}, {"ty", &ty}, {"tz", &tz},
-        {"radius", &radius}, {"mass", &mass}, {"inv_mass", &inv_mass},
-        {"inertia", &inertia}, {"inv_inertia", &inv_inertia}};
+    std::vector<std::pair<const char *, std::vector<double> *>> c = {{"x", &x},
+                                                                     {"y", &y},
+                                                                     {"z", &z},
+                                                                     {"vx", &vx},
+                                                                     {"vy", &vy},
+                                                                     {"vz", &vz},
+                                                                     {"wx", &wx},
+                                                                     {"wy", &wy},
+                                                                     {"wz", &wz},
+                                                                     {"fx", &fx},
+                                                                     {"fy", &fy},
+                                                                     {"fz", &fz},
+                                                                     {"tx", &tx},
+                                                                     {"ty", &ty},
+                                                                     {"tz", &tz},
+                                                                     {"radius", &radius},
+                                                                     {"mass", &mass},
+                                                                     {"inv_mass", &inv_mass},
+                                                                     {"inertia", &inertia},
+                                                                     {"inv_inertia", &inv_inertia}};
     if (has_liquid) c.push_back({"liquid", &liquid});
     return c;
   }
   void resize(std::size_t n);
   // Appends a particle at rest with the given geometry and density.
-  void add(double px, double py, double pz, double r, double density, std::uint64_t pid,
-           std::int32_t pset);
+  void add(double px, double py, double pz, double r, double density, std::uint64_t pid, std::int32_t pset);
 
   // Reorders so that new index k holds old index order[k]; indices not listed are
   // dropped (removal through outlets). order must not repeat an index.

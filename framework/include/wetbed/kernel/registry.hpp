@@ -67,8 +67,7 @@ class PluginRegistry {
 
   // "unknown model 'x' for stage contact.normal; did you mean 'y'? available: a, b.
   //  Libraries that failed to load: path: reason; ..."
-  std::string unknown_model_message(std::string_view name,
-                                    std::optional<wb_stage> stage) const;
+  std::string unknown_model_message(std::string_view name, std::optional<wb_stage> stage) const;
 
   // Everything `wetbed plugins --json` prints: models with their schemas, failures.
   nlohmann::json to_json() const;

@@ -38,13 +38,13 @@ struct ParticleSet {
   enum class Insert { RandomPack, Lattice, List };
   std::string material;
   Insert insert = Insert::RandomPack;
-  std::size_t count = 0;        // random_pack, lattice (0 for lattice: fill the region)
-  Region region;                // random_pack, lattice (default: the domain less walls)
-  std::uint64_t seed = 1;       // random_pack, lattice jitter
-  double spacing = 0;           // lattice: site spacing (m); 0 = diameter * 1.0001
-  double jitter = 0;            // lattice: random displacement amplitude (m)
-  Vec3 velocity{};              // initial velocity of every particle (random_pack, lattice)
-  std::vector<Vec3> positions;  // list
+  std::size_t count = 0;                 // random_pack, lattice (0 for lattice: fill the region)
+  Region region;                         // random_pack, lattice (default: the domain less walls)
+  std::uint64_t seed = 1;                // random_pack, lattice jitter
+  double spacing = 0;                    // lattice: site spacing (m); 0 = diameter * 1.0001
+  double jitter = 0;                     // lattice: random displacement amplitude (m)
+  Vec3 velocity{};                       // initial velocity of every particle (random_pack, lattice)
+  std::vector<Vec3> positions;           // list
   std::vector<Vec3> velocities;          // list (empty: zero)
   std::vector<Vec3> angular_velocities;  // list (empty: zero)
   std::vector<double> diameters;         // list (empty: the material's)
@@ -53,9 +53,9 @@ struct ParticleSet {
 struct Wall {
   std::string name;
   Vec3 point{};
-  Vec3 normal{};              // unit, pointing into the domain
+  Vec3 normal{};                   // unit, pointing into the domain
   std::optional<double> friction;  // overrides the tangential model's wall value
-  bool outlet = false;        // particles crossing it are removed and counted
+  bool outlet = false;             // particles crossing it are removed and counted
 };
 
 // A body force acting on particles inside a region (the bench's spout-like column).
@@ -66,13 +66,13 @@ struct BodyForce {
 
 // A model chosen in `effects`, with its validated parameters (defaults filled).
 struct ModelChoice {
-  std::string path;           // "effects.contact.normal"
-  std::string name;           // model name
+  std::string path;  // "effects.contact.normal"
+  std::string name;  // model name
   const LoadedModel *model = nullptr;
-  nlohmann::json params;      // validated, defaults filled, without "model"
+  nlohmann::json params;  // validated, defaults filled, without "model"
   // analysis only: host-managed schedule
-  double start = 0;           // s
-  double every = 0;           // s; 0 = every step
+  double start = 0;  // s
+  double every = 0;  // s; 0 = every step
 };
 
 // "checkpoint": {"every": SECONDS, "keep": K} — absent: no checkpoints (checkpoint.hpp).
@@ -112,8 +112,8 @@ struct LiquidSpec {
   Reading reading = Reading::VolumeFraction;
   std::vector<double> per_set;  // resolved: one content per particle set, same reading
   Split split = Split::Equal;
-  double share = 0.1;           // equal, r3_weighted
-  double bridge_volume = 0;     // fixed (m^3)
+  double share = 0.1;        // equal, r3_weighted
+  double bridge_volume = 0;  // fixed (m^3)
 
   // Initial film volume (m^3) of a particle of radius r in particle set `set`.
   double initial_film(double r, std::size_t set) const;
@@ -147,8 +147,8 @@ struct Scene {
   // (Simulation::check_time_step); otherwise that is an error before the first step
   bool allow_unstable = false;
   Vec3 gravity{0, 0, -9.81};
-  double skin = 0;              // neighbour skin (m); resolved: 0.2 * smallest diameter
-  int sort_every = 1000;        // steps between re-sorts by cell (0 = never)
+  double skin = 0;        // neighbour skin (m); resolved: 0.2 * smallest diameter
+  int sort_every = 1000;  // steps between re-sorts by cell (0 = never)
   std::vector<Material> materials;
   std::vector<ParticleSet> particles;
   std::vector<Wall> walls;
@@ -166,7 +166,7 @@ struct Scene {
   std::optional<FluidScene> fluid;    // no `fluid`: pure DEM, no grid
   std::optional<ModelChoice> drag;    // effects.drag (requires fluid)
   std::optional<ShadowScene> shadow;  // effects.shadow (requires drag or cohesion)
-  nlohmann::json resolved;      // the whole scene with defaults filled (resolved.json)
+  nlohmann::json resolved;            // the whole scene with defaults filled (resolved.json)
 };
 
 // Reads a JSON file; malformed JSON raises InputError with "file:line:column: reason".
@@ -176,8 +176,7 @@ nlohmann::json read_json_file(const std::string &path);
 // (numbers, true, [1,2], {"k":1}), else taken as a string. Array elements are
 // addressed by index ("particles.0.count=10"). A path through a missing object key
 // creates it; a path into a non-object or past an array's end is an Issue.
-void apply_overrides(nlohmann::json &scene, const std::vector<std::string> &sets,
-                     std::vector<Issue> &issues);
+void apply_overrides(nlohmann::json &scene, const std::vector<std::string> &sets, std::vector<Issue> &issues);
 
 // Validates and resolves. The registry must already hold the plugins of the scene's
 // plugins.search_paths (see load_scene). Throws InputError with every issue found.
@@ -185,15 +184,14 @@ Scene resolve_scene(const nlohmann::json &scene, const PluginRegistry &registry)
 
 // read_json_file + apply_overrides + load plugins (search paths relative to the scene
 // file's folder, then the defaults) + resolve_scene.
-Scene load_scene(const std::string &path, const std::vector<std::string> &sets,
-                 PluginRegistry &registry);
+Scene load_scene(const std::string &path, const std::vector<std::string> &sets, PluginRegistry &registry);
 
 // load_scene for a scene already read (and changed) in memory, as `wetbed study` builds
 // its variants: `origin` is the file it came from (relative plugin folders are taken
 // relative to its folder and made absolute in `scene`); `issues` are problems found
 // before (by overrides), reported together with the scene's own.
-Scene load_scene_json(nlohmann::json &scene, const std::string &origin,
-                      PluginRegistry &registry, std::vector<Issue> issues = {});
+Scene load_scene_json(nlohmann::json &scene, const std::string &origin, PluginRegistry &registry,
+                      std::vector<Issue> issues = {});
 
 // Validates one model's parameters against its schema; issues get path prefix `path`.
 nlohmann::json validate_model_params(const wb_model_desc &desc, const nlohmann::json &given,

@@ -27,8 +27,8 @@ class Shadow;
 }
 
 struct RunOptions {
-  int threads = 0;          // 0: OpenMP default
-  bool progress = false;    // progress line on stderr
+  int threads = 0;                 // 0: OpenMP default
+  bool progress = false;           // progress line on stderr
   double progress_interval = 1.0;  // s of wall time between progress lines
 };
 
@@ -126,7 +126,9 @@ class Simulation {
   void release_bridges_before_build(const std::vector<std::uint32_t> *kept);
   void rupture_bridge(std::uint32_t a, std::uint32_t b, bool wall, double volume);
   double form_bridge(std::uint32_t a, std::uint32_t b, bool wall);
-  double film0(std::uint32_t a) const { return liquid_.initial_film(p_.radius[a], static_cast<std::size_t>(p_.set[a])); }
+  double film0(std::uint32_t a) const {
+    return liquid_.initial_film(p_.radius[a], static_cast<std::size_t>(p_.set[a]));
+  }
   // the state view and analysis (state_view.cpp)
   void fill_force_split();
   void run_analysis(bool final_call);
@@ -134,7 +136,7 @@ class Simulation {
   // neighbour-list upkeep (rebuild.cpp)
   bool remove_outlet_crossings(std::vector<std::uint32_t> &order);
   void rebuild_if_needed();
-  void check_time_step();  // time_step.cpp
+  void check_time_step();   // time_step.cpp
   void write_checkpoint();  // simulation_state.cpp
 
   const Scene &scene_;
@@ -181,9 +183,9 @@ class Simulation {
   std::unique_ptr<coupling::Coupling> coupling_;  // null without a fluid
   // liquid bridges: only with a cohesion stage
   bool wet_ = false, need_films_ = false, want_split_ = false;
-  int cohesion_stage_ = -1;       // index into stages_
-  std::size_t bridge_slot_ = 0;   // the kernel's bridge-volume slot in the pair history
-  double contact_range_ = 0;      // range of pairs without a bridge (the dry stages')
+  int cohesion_stage_ = -1;      // index into stages_
+  std::size_t bridge_slot_ = 0;  // the kernel's bridge-volume slot in the pair history
+  double contact_range_ = 0;     // range of pairs without a bridge (the dry stages')
   LiquidSpec liquid_;
   double liquid_initial_ = 0, liquid_removed_ = 0;
   std::uint64_t bridges_formed_ = 0, bridges_ruptured_ = 0;

@@ -44,8 +44,8 @@ class Timers {
 // Scoped measurement: Timers::record on destruction.
 class ScopedTimer {
  public:
-  ScopedTimer(Timers &t, int idx, std::uint64_t items = 0) : t_(t), idx_(idx), items_(items),
-      start_(Timers::clock::now()) {}
+  ScopedTimer(Timers &t, int idx, std::uint64_t items = 0)
+      : t_(t), idx_(idx), items_(items), start_(Timers::clock::now()) {}
   ~ScopedTimer() {
     t_.record(idx_, std::chrono::duration<double>(Timers::clock::now() - start_).count(), items_);
   }
