@@ -57,3 +57,11 @@ foreach(sub unit plugin_loading regression accuracy stability sdk study fuzz wet
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# Every file the docs and the code cite exists in the repository (tools/check_doc_links.py);
+# the source papers and the peer codes' decks are cited in the team's shared folder beside
+# the repository, the only places outside it a citation may point to.
+add_test(NAME docs.citations_resolve
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_doc_links.py --root ${PROJECT_SOURCE_DIR}
+          --external ../shared/papers --external ../shared/bench)
+set_tests_properties(docs.citations_resolve PROPERTIES LABELS unit TIMEOUT 120)
