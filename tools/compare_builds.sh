@@ -8,7 +8,7 @@
 # compared after dropping what a build or a machine changes (timings, library paths,
 # versions). Prints IDENTICAL or DIFFERENT per case and exits 1 if any differs. For a
 # refactoring that must not change results (a base build from `git worktree add`):
-#   bash tools/compare_builds.sh build/bin/wetbed ../base/build/bin/wetbed
+#   bash tools/compare_builds.sh build/bin/wetbed BASE_CHECKOUT/build/bin/wetbed
 # Outputs go to WORKDIR (default: a new folder under /tmp), the base's are kept there and
 # reused when WORKDIR is given again.
 set -uo pipefail
