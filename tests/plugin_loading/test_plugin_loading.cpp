@@ -517,7 +517,8 @@ TEST(Executable, LinksNoPlugin) {
   EXPECT_NE(out.find("libwetbed.so"), std::string::npos) << "the kernel library is linked:\n" << out;
   std::istringstream lines(out);
   for (std::string line; std::getline(lines, line);) {
-    EXPECT_EQ(line.find("plugins/"), std::string::npos) << line;
+    // the build's plugin folder, not any path containing "plugins/" (a checkout may be in one)
+    EXPECT_EQ(line.find(WETBED_TEST_PLUGIN_DIR), std::string::npos) << line;
     EXPECT_EQ(line.find("libwetbed_contact"), std::string::npos) << line;
     EXPECT_EQ(line.find("libwetbed_analysis"), std::string::npos) << line;
     EXPECT_EQ(line.find("libwetbed_"), std::string::npos) << line;
