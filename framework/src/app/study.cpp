@@ -100,7 +100,7 @@ int run_study(const std::string &study_file, const StudyOptions &opt) {
   std::fflush(stdout);
   study::run_variants(vs, exe, shape.jobs, shape.threads, opt.quiet);
 
-  info.seconds = study::seconds_since(t_study);
+  info.seconds = seconds_since(t_study);
   study::write_report(out, info, vs, plan.ref, plan.def);
   std::size_t failed = 0;
   std::vector<std::string> completed;

@@ -5,6 +5,8 @@
 
 #include "app/study.hpp"
 
+#include <wetbed/kernel/timing.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -78,7 +80,6 @@ struct StudyInfo {
 Plan plan_study(const std::string &study_file, const StudyOptions &opt);
 
 // ---- study_run.cpp -----------------------------------------------------------------------
-double seconds_since(std::chrono::steady_clock::time_point t0);
 // Runs argv[0] with the arguments, stdout and stderr into `log`; returns the wait status
 // and, in *cpu_seconds, the user + system time of the process (all its threads).
 int spawn_wait(const std::vector<std::string> &args, const fs::path &log, bool search_path = false,

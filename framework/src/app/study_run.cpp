@@ -33,10 +33,6 @@ extern char **environ;
 
 namespace wetbed::study {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 int spawn_wait(const std::vector<std::string> &args, const fs::path &log, bool search_path,
                double *cpu_seconds) {
   posix_spawn_file_actions_t fa;

@@ -165,7 +165,7 @@ class Simulation::PairPass {
     gather(k);
     S.touched_lo = std::min(S.touched_lo, lo_);
     S.touched_hi = std::max(S.touched_hi, hi_);
-    S.kernel_seconds += engine::seconds_since(t0) - stage_time_;
+    S.kernel_seconds += seconds_since(t0) - stage_time_;
   }
 
  private:
@@ -381,7 +381,7 @@ class Simulation::PairPass {
         }
       const auto s0 = Timers::clock::now();
       st.instance->compute_pairs(b_, st.name, static_cast<std::int64_t>(sim_.eval_step_));
-      const double dts = engine::seconds_since(s0);
+      const double dts = seconds_since(s0);
       stage_time_ += dts;
       S.stage_seconds[s] += dts;
       S.stage_items[s] += k;

@@ -21,10 +21,6 @@ namespace wetbed {
 namespace engine {
 constexpr std::size_t kBatch = 1024;  // pairs per plugin call
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-inline double seconds_since(Timers::clock::time_point t0) {
-  return std::chrono::duration<double>(Timers::clock::now() - t0).count();
-}
 }  // namespace engine
 
 // A bridge that forms or ruptures in a pair pass: recorded per range while the threads

@@ -22,7 +22,6 @@ namespace wetbed {
 namespace {
 // steps between re-balancing the thread ranges by their pairs in range (also at rebuilds)
 constexpr std::uint64_t kRebalanceEvery = 500;
-using engine::seconds_since;
 }  // namespace
 
 Simulation::Simulation(const Scene &scene, OutputDir *out, const RunOptions &opt)

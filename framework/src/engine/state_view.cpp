@@ -129,7 +129,7 @@ void Simulation::run_analysis(bool final_call) {
     } else {
       a.next = time_;
     }
-    timers_.record(a.timer, engine::seconds_since(t0), v.n);
+    timers_.record(a.timer, seconds_since(t0), v.n);
   }
 }
 

@@ -41,14 +41,17 @@ class Timers {
   std::vector<Entry> entries_;
 };
 
+// Seconds of the steady clock since t0: every elapsed time the kernel and the app measure.
+inline double seconds_since(Timers::clock::time_point t0) {
+  return std::chrono::duration<double>(Timers::clock::now() - t0).count();
+}
+
 // Scoped measurement: Timers::record on destruction.
 class ScopedTimer {
  public:
   ScopedTimer(Timers &t, int idx, std::uint64_t items = 0)
       : t_(t), idx_(idx), items_(items), start_(Timers::clock::now()) {}
-  ~ScopedTimer() {
-    t_.record(idx_, std::chrono::duration<double>(Timers::clock::now() - start_).count(), items_);
-  }
+  ~ScopedTimer() { t_.record(idx_, seconds_since(start_), items_); }
   void set_items(std::uint64_t n) { items_ = n; }
   ScopedTimer(const ScopedTimer &) = delete;
   ScopedTimer &operator=(const ScopedTimer &) = delete;
