@@ -386,28 +386,29 @@ class BridgeModel {
   // The forces of a chunk whose pairs all act, added to pairs p0 ... p0 + n - 1 (the same
   // operations as the compacted path's scatter); whether they are all finite.
   template <Lub L, class Cols>
-  WB_BRIDGE_CLONES static bool add_forces(const wb_pair_batch &b, const Cols &c, std::size_t p0,
-                                          std::size_t n) {
-    double *__restrict fn = b.fn + p0;
-    double *__restrict ftx = b.ftx + p0;
-    double *__restrict fty = b.fty + p0;
-    double *__restrict ftz = b.ftz + p0;
-    const double *__restrict vn = b.vn + p0;
-    const double *__restrict vtx = b.vtx + p0;
-    const double *__restrict vty = b.vty + p0;
-    const double *__restrict vtz = b.vtz + p0;
-    // (the columns as plain pointers: GCC 12 does not vectorise the loop on c.fcap[q])
-    const double *__restrict fcap = c.fcap, *__restrict ct = c.ct;
-    const double *__restrict cn = nullptr, *__restrict fl = nullptr;
+  static bool add_forces(const wb_pair_batch &b, const Cols &c, std::size_t p0, std::size_t n) {
+    const double *normal = nullptr;  // cn (clamped) or the squeeze film's force fl
     if constexpr (L == Lub::squeeze)
-      fl = c.fl;
-    else
-      cn = c.cn;
+      normal = c.fl;
+    else if constexpr (L == Lub::clamped)
+      normal = c.cn;
+    return add_forces<L>(n, b.fn + p0, b.ftx + p0, b.fty + p0, b.ftz + p0, b.vn + p0, b.vtx + p0, b.vty + p0,
+                         b.vtz + p0, c.fcap, c.ct, normal);
+  }
+  // (the columns as __restrict parameters: GCC ignores __restrict on local pointers here,
+  // and then did not vectorise the loop for either lubrication model)
+  template <Lub L>
+  WB_BRIDGE_CLONES static bool add_forces(std::size_t n, double *__restrict fn, double *__restrict ftx,
+                                          double *__restrict fty, double *__restrict ftz,
+                                          const double *__restrict vn, const double *__restrict vtx,
+                                          const double *__restrict vty, const double *__restrict vtz,
+                                          const double *__restrict fcap, const double *__restrict ct,
+                                          const double *__restrict normal) {
     unsigned finite = 1;  // an AND of flags, no short-circuit: the loop stays vectorised
     for (std::size_t q = 0; q < n; ++q) {
       double f = -fcap[q];
-      if constexpr (L == Lub::clamped) f += cn[q] * vn[q];
-      if constexpr (L == Lub::squeeze) f += fl[q];
+      if constexpr (L == Lub::clamped) f += normal[q] * vn[q];
+      if constexpr (L == Lub::squeeze) f += normal[q];
       if constexpr (L != Lub::off) {
         ftx[q] -= ct[q] * vtx[q];
         fty[q] -= ct[q] * vty[q];

@@ -106,8 +106,8 @@ constexpr ParamTable<N + M> join_params(const wb_param (&a)[N], const wb_param (
   "linear_spring_dashpot_wet (double counting of the viscous loss)."
 
 // What every law reads besides the pair: its bridge, and the particles' free films (the
-// squeeze film's onset gap of pairs without a bridge).
-inline constexpr unsigned kBridgeFields = WB_FIELD_BRIDGE | WB_FIELD_LIQUID;
+// squeeze film's onset gap), for pairs without a bridge only.
+inline constexpr unsigned kBridgeFields = WB_FIELD_BRIDGE | WB_FIELD_LIQUID | WB_FIELD_LIQUID_UNBRIDGED;
 
 inline constexpr wb_knob kBridgeKnobs[] = {
     {"min_gap",

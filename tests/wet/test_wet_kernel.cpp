@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 using nlohmann::json;
 using wbwet::kD;
 
@@ -479,3 +481,51 @@ TEST(WetKernel, VOverR3ReadingDiffersByFourPiOverThree) {
 }
 
 }  // namespace
+
+// The free-film columns a cohesion law gets (WB_FIELD_LIQUID): every pair's films, or,
+// where the law declares WB_FIELD_LIQUID_UNBRIDGED, the films of the pairs without a
+// bridge and 0 for the others (tests/wet/plugins/film_probe.cpp stops the run with what
+// it saw). Particles 0-1 touch (a bridge forms at the first step), 1-2 sit 4 um apart
+// inside their films (h = L / (4 pi R^2) = 5 um each).
+TEST(WetKernel, FreeFilmColumnsForEveryPairOrOnlyThePairsWithoutABridge) {
+  for (const bool unbridged : {false, true}) {
+    SCOPED_TRACE(unbridged ? "film_probe_unbridged" : "film_probe_every_pair");
+    const double r = 0.5 * kD;
+    json s = wbwet::list_scene(json::array({{-2 * r + 1e-7, 0, 0.01}, {0, 0, 0.01}, {2 * r + 4e-6, 0, 0.01}}),
+                               json::array({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}));
+    s["effects"]["cohesion"] = wbwet::cohesion(0.01, 0, json::object(),
+                                               unbridged ? "film_probe_unbridged" : "film_probe_every_pair");
+    const wetbed::Scene scene = wbwet::resolve(s);
+    wetbed::Simulation sim(scene, nullptr, threads(1));
+    std::string seen;
+    for (int step = 0; step < 3 && seen.empty(); ++step) {
+      try {
+        sim.step();
+      } catch (const std::exception &e) {
+        seen = e.what();
+      }
+    }
+    ASSERT_NE(seen.find("films seen: "), std::string::npos) << "the probe saw no bridged and unbridged pair";
+    unsigned bi = 0, bj = 0, ui = 0, uj = 0;
+    double bli = -1, blj = -1, uli = -1, ulj = -1;
+    ASSERT_EQ(std::sscanf(seen.c_str() + seen.find("films seen: "),
+                          "films seen: bridged (%u, %u) liquid_i %lg liquid_j %lg; unbridged (%u, %u) "
+                          "liquid_i %lg liquid_j %lg",
+                          &bi, &bj, &bli, &blj, &ui, &uj, &uli, &ulj),
+              8)
+        << seen;
+    const auto &film = sim.particles().liquid;
+    ASSERT_TRUE(bi < film.size() && bj < film.size() && ui < film.size() && uj < film.size()) << seen;
+    EXPECT_GT(film[ui], 0.0);
+    EXPECT_EQ(uli, film[ui]) << "a pair without a bridge gets its films";
+    EXPECT_EQ(ulj, film[uj]);
+    if (unbridged) {
+      EXPECT_EQ(bli, 0.0) << "the host fills no films for a pair with a bridge";
+      EXPECT_EQ(blj, 0.0);
+    } else {
+      EXPECT_GT(film[bi], 0.0);
+      EXPECT_EQ(bli, film[bi]) << "a law without WB_FIELD_LIQUID_UNBRIDGED sees every pair's films";
+      EXPECT_EQ(blj, film[bj]);
+    }
+  }
+}

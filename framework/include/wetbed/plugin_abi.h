@@ -137,6 +137,12 @@ enum wb_field_bits {
   /* bridge_volume in (and, for the cohesion stage, rupture_distance out). A contact
    * model may declare it to read whether a pair is wet (e.g. wet restitution).        */
   WB_FIELD_BRIDGE = 1u << 2,
+  /* with WB_FIELD_LIQUID: the model reads liquid_i/liquid_j only for pairs without a
+   * bridge (bridge_volume 0). Where every model that reads the films says so, the host
+   * writes 0 for the pairs with one and saves a load from the partner's film per pair
+   * (most pairs of a wet bed hold a bridge). A host that does not know the bit fills
+   * every pair, which such a model equally accepts.                                   */
+  WB_FIELD_LIQUID_UNBRIDGED = 1u << 3,
   /* analysis models: optional, costly parts of the state view. The host fills them only
    * on the steps a model that declared them samples; elsewhere they cost nothing.     */
   WB_VIEW_FORCE_SPLIT = 1u << 8 /* per-particle force by origin (contact, cohesion, ...) */

@@ -94,6 +94,7 @@ class Simulation::PairPass {
         want_split_(sim.want_pairs_in_view_ && sim.want_split_),
         co_stage_(sim.cohesion_stage_),
         films_(sim.need_films_),
+        films_every_pair_(sim.films_every_pair_),
         shadow_capture_(sim.shadow_capture_),
         lo_(sim.p_.size()) {
     bind_batch();
@@ -231,7 +232,7 @@ class Simulation::PairPass {
     ThreadScratch &S = S_;
     const std::size_t stride = stride_;
     const std::size_t boff = boff_;
-    const bool films = films_;
+    const bool films = films_, films_every_pair = films_every_pair_;
     const double *__restrict x = P_.x.data(), *__restrict y = P_.y.data(), *__restrict z = P_.z.data();
     const double *__restrict vx = P_.vx.data(), *__restrict vy = P_.vy.data(), *__restrict vz = P_.vz.data();
     const double *__restrict wx = P_.wx.data(), *__restrict wy = P_.wy.data(), *__restrict wz = P_.wz.data();
@@ -324,8 +325,15 @@ class Simulation::PairPass {
         bbv[e] = bhist[e * stride + boff];
         brd[e] = engine::kNaN;  // a cohesion model that writes none for a bridge is caught in flush
         if (films) {
-          bli[e] = film[a];
-          blj[e] = walls ? 0.0 : film[c];
+          // (a branch, not a blend: it skips the load from the partner's film, and in a
+          // wet bed most pairs hold a bridge)
+          if (!films_every_pair && bbv[e] > 0) {
+            bli[e] = 0.0;
+            blj[e] = 0.0;
+          } else {
+            bli[e] = film[a];
+            blj[e] = walls ? 0.0 : film[c];
+          }
         }
       }
     }
@@ -576,7 +584,7 @@ class Simulation::PairPass {
   const std::size_t boff_;       // the bridge-volume slot
   const bool want_energy_, want_view_, want_split_;
   const int co_stage_;
-  const bool films_, shadow_capture_;
+  const bool films_, films_every_pair_, shadow_capture_;
   wb_pair_batch b_{};
   double stage_time_ = 0;    // seconds in the stages (the rest is the kernel's)
   std::size_t lo_, hi_ = 0;  // window of particle indices written

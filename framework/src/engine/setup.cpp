@@ -47,7 +47,10 @@ void Simulation::setup_stages(const wb_host *host) {
     st.hist_offset = hist_stride_;
     hist_stride_ += st.instance->desc().history_slots;
     if (st.instance->desc().fields_read & WB_FIELD_ROLLING_VELOCITY) need_roll_ = true;
-    if (st.instance->desc().fields_read & WB_FIELD_LIQUID) need_films_ = true;
+    if (st.instance->desc().fields_read & WB_FIELD_LIQUID) {
+      need_films_ = true;
+      if (!(st.instance->desc().fields_read & WB_FIELD_LIQUID_UNBRIDGED)) films_every_pair_ = true;
+    }
     if (mc->model->desc->stage == WB_STAGE_COHESION) cohesion_stage_ = static_cast<int>(stages_.size());
     st.timer = timers_.add(name);
     stages_.push_back(std::move(st));

@@ -109,6 +109,8 @@ nlohmann::json model_json(const LoadedModel &lm) {
       fields.push_back("rolling_velocity");
     else if (mask == WB_FIELD_LIQUID)
       fields.push_back("liquid");
+    else if (mask == WB_FIELD_LIQUID_UNBRIDGED)
+      fields.push_back("liquid_unbridged");
     else
       fields.push_back("bit" + std::to_string(bit));
   }

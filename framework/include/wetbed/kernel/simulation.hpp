@@ -183,6 +183,8 @@ class Simulation {
   std::unique_ptr<coupling::Coupling> coupling_;  // null without a fluid
   // liquid bridges: only with a cohesion stage
   bool wet_ = false, need_films_ = false, want_split_ = false;
+  // some model reads the films of pairs with a bridge too (no WB_FIELD_LIQUID_UNBRIDGED)
+  bool films_every_pair_ = false;
   int cohesion_stage_ = -1;      // index into stages_
   std::size_t bridge_slot_ = 0;  // the kernel's bridge-volume slot in the pair history
   double contact_range_ = 0;     // range of pairs without a bridge (the dry stages')
