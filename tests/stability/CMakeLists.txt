@@ -13,3 +13,4 @@ wetbed_add_test(test_hard_contacts SOURCES test_hard_contacts.cpp LABELS stabili
 wetbed_add_test(test_checkpoint SOURCES test_checkpoint.cpp LABELS stability)
 wetbed_add_test(test_coupling_hard SOURCES test_coupling_hard.cpp LABELS stability)
 wetbed_add_test(test_time_step_limits SOURCES test_time_step_limits.cpp LABELS stability)
+wetbed_add_test(test_run_lifecycle SOURCES test_run_lifecycle.cpp LABELS stability)

@@ -227,7 +227,7 @@ double collision_step_limit() {
 }
 
 // dt 5x over the contact law's limit: exit 2 before the first step, naming dt, the
-// limit, the model and the way out; the report is in failure.json's folder log.
+// limit, the model and the way out; a run refused at start-up creates no folder.
 TEST(FailureExits, TimeStepOverTheContactLimitIsAnError) {
   const double lim = collision_step_limit();
   const auto r = wbtest::run_scene("configs/verify/normal_collision.json", "dt_over",
@@ -237,9 +237,7 @@ TEST(FailureExits, TimeStepOverTheContactLimitIsAnError) {
                            "time.allow_unstable"})
     EXPECT_NE(r.output.find(what), std::string::npos) << "missing '" << what << "':\n" << r.output;
   EXPECT_NE(r.output.find("by 5x"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(r.dir / "summary.json"));
-  EXPECT_TRUE(fs::exists(r.dir / "failure.json"));
-  EXPECT_NE(wbtest::read_text(r.dir / "wetbed.log").find("exceeds the step limit"), std::string::npos);
+  EXPECT_FALSE(fs::exists(r.dir)) << "a run refused at start-up created its folder";
 }
 
 // Allowed explicitly, the same kind of step runs (1.4x over: still stable for Verlet),

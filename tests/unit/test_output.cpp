@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,11 +28,13 @@ std::string slurp(const fs::path &p) {
   return s.str();
 }
 
-// Every file below `dir`, relative, sorted.
+// Every file below `dir`, relative, sorted; not the folder's lock and manifest
+// (.wetbed.lock, .wetbed.files).
 std::vector<std::string> listing(const fs::path &dir) {
   std::vector<std::string> out;
   for (const auto &e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), dir).string());
+    if (e.is_regular_file() && e.path().filename().string().rfind(".wetbed.", 0) != 0)
+      out.push_back(fs::relative(e.path(), dir).string());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -106,11 +109,87 @@ TEST_F(OutputTest, RefusesAnEarlierRunUnlessOverwrite) {
     EXPECT_TRUE(fs::exists(root_ / marker));  // a refusal touches nothing
 
     OutputDir over(root_.string(), true);
-    // the old run's marker is gone at once: a half-finished new run cannot pass for it
+    EXPECT_TRUE(fs::exists(root_ / marker));  // nothing changes before the run starts
+    over.commit();
+    // the old run's marker is gone as the run starts: a half-finished new run cannot pass for it
     EXPECT_FALSE(fs::exists(root_ / marker));
     over.write(marker, "{\"new\":1}");
     EXPECT_EQ(slurp(root_ / marker), "{\"new\":1}");
   }
+}
+
+// One run per folder: a second OutputDir on it is refused while the first exists (a lock
+// on its own open file, so even within one process), naming the folder and the PID.
+TEST_F(OutputTest, SecondRunInALockedFolderIsRefusedNamingThePid) {
+  auto first = std::make_unique<OutputDir>(root_.string(), false);
+  first->write("a.txt", "1");
+  const std::string msg = error_of([&] { OutputDir second(root_.string(), true); });
+  EXPECT_NE(msg.find(root_.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("in use"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("PID " + std::to_string(::getpid())), std::string::npos) << msg;
+  EXPECT_EQ(slurp(root_ / "a.txt"), "1");
+  first.reset();  // released: the lock file is gone and the folder free again
+  EXPECT_FALSE(fs::exists(root_ / ".wetbed.lock"));
+  OutputDir again(root_.string(), true);
+}
+
+// A folder that never saw its run start (the start-up checks refused it) is as it was:
+// one created for the run is removed again, an existing one keeps only its files.
+TEST_F(OutputTest, FolderOfARunThatNeverStartedIsLeftAsItWas) {
+  { OutputDir out((root_ / "a" / "b").string(), false); }
+  EXPECT_FALSE(fs::exists(root_));
+  fs::create_directories(root_);
+  std::ofstream(root_ / "notes.txt") << "user file";
+  std::ofstream(root_ / "summary.json") << "{}";
+  { OutputDir out(root_.string(), true); }
+  EXPECT_EQ(listing(root_), (std::vector<std::string>{"notes.txt", "summary.json"}));
+  EXPECT_FALSE(fs::exists(root_ / ".wetbed.lock"));
+}
+
+// --overwrite removes every file of the earlier run, subfolders and checkpoints too, and
+// nothing else (its manifest lists what it wrote).
+TEST_F(OutputTest, OverwriteRemovesEveryFileOfTheEarlierRunAndNothingElse) {
+  fs::create_directories(root_);
+  std::ofstream(root_ / "notes.txt") << "user file";
+  {
+    OutputDir out(root_.string(), false);
+    out.write("vtk/deep/p.vtp", "abc");
+    out.append("e.csv", "old\n");
+    out.write("summary.json", "{}");
+  }  // e.csv.partial stays (never finalized)
+  fs::create_directories(root_ / "checkpoints");
+  std::ofstream(root_ / "checkpoints" / "ckpt_000000009999.wbck") << "old";
+  {
+    OutputDir out(root_.string(), true);
+    out.write("new.txt", "n");
+  }
+  EXPECT_EQ(listing(root_), (std::vector<std::string>{"new.txt", "notes.txt"}));
+  EXPECT_FALSE(fs::exists(root_ / "vtk"));
+  EXPECT_FALSE(fs::exists(root_ / "checkpoints"));
+}
+
+// Links planted in the folder are replaced, never written through; a folder on the way
+// that is a link is refused.
+TEST_F(OutputTest, WritesNeverFollowAPlantedLink) {
+  fs::create_directories(root_ / "elsewhere");
+  std::ofstream(root_ / "victim") << "precious";
+  fs::create_directories(root_ / "run");
+  fs::create_symlink(root_ / "victim", root_ / "run" / "e.csv.partial");
+  fs::create_symlink(root_ / "victim", root_ / "run" / "w.txt");
+  fs::create_symlink(root_ / "elsewhere", root_ / "run" / "sub");
+  {
+    OutputDir out((root_ / "run").string(), false);
+    out.append("e.csv", "row\n");
+    out.write("w.txt", "new");
+    const std::string msg = error_of([&] { out.write("sub/x.txt", "x"); });
+    EXPECT_NE(msg.find("symbolic link"), std::string::npos) << msg;
+    out.finalize();
+  }
+  EXPECT_EQ(slurp(root_ / "victim"), "precious");
+  EXPECT_TRUE(fs::is_empty(root_ / "elsewhere"));
+  EXPECT_EQ(slurp(root_ / "run" / "e.csv"), "row\n");
+  EXPECT_FALSE(fs::is_symlink(root_ / "run" / "w.txt"));
+  EXPECT_EQ(slurp(root_ / "run" / "w.txt"), "new");
 }
 
 TEST_F(OutputTest, ExistingFolderWithoutAnEarlierRunIsAccepted) {

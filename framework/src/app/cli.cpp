@@ -61,7 +61,10 @@ usage:
                      resume even though analysis models have new versions
 
 exit codes: 0 ok, 2 invalid input, 3 the run turned non-finite, 4 runtime/output error
-            (study: 4 when one or more variants failed; the table says which and why)
+            (study: 4 when one or more variants failed; the table says which and why),
+            128 + N stopped by signal N (SIGHUP 129, SIGINT 130, SIGTERM 143) after a
+            final checkpoint when the scene has checkpoints; a run folder in use by
+            another run is refused (4)
 )";
 
 struct Args {
@@ -145,10 +148,12 @@ void print_issues(const InputError &e, const std::string &what) {
   for (const Issue &i : issues) std::fprintf(stderr, "  %s\n", i.str().c_str());
 }
 
+// --quiet quiets stderr only: a run folder's wetbed.log (run.cpp) keeps the info lines.
 void setup_stderr_logger(bool quiet) {
   auto logger = spdlog::stderr_color_mt("wetbed");
   logger->set_pattern("[%l] %v");
-  logger->set_level(quiet ? spdlog::level::warn : spdlog::level::info);
+  logger->set_level(spdlog::level::info);
+  logger->sinks().front()->set_level(quiet ? spdlog::level::warn : spdlog::level::info);
   spdlog::set_default_logger(logger);
 }
 

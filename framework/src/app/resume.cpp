@@ -1,5 +1,5 @@
-// `wetbed run --resume DIR`: the newest valid checkpoint of a run folder loaded, the scene
-// rebuilt from it, and the run continued in the same folder (outputs appended).
+// `wetbed run --resume DIR`: the run folder locked, its newest valid checkpoint loaded, the
+// scene rebuilt from it, and the run continued in the same folder (outputs appended).
 #include "app/resume.hpp"
 
 #include "app/run.hpp"
@@ -19,6 +19,8 @@
 namespace wetbed {
 
 int resume_run(const std::string &dir, int threads, bool quiet, bool allow_changed_diagnostics) {
+  // the folder's lock first: no checkpoint is read while another run writes them
+  OutputDir out(dir, OutputDir::Resume{});
   ckpt::Loaded loaded;
   try {
     loaded = ckpt::load_newest(dir);
@@ -27,7 +29,6 @@ int resume_run(const std::string &dir, int threads, bool quiet, bool allow_chang
   }
   PluginRegistry reg;
   const Scene scene = ckpt::resume_scene(loaded.sections, reg, allow_changed_diagnostics);
-  OutputDir out(dir, OutputDir::Resume{});
   RunOptions opt;
   opt.threads = threads;
   opt.progress = !quiet && isatty(STDERR_FILENO);

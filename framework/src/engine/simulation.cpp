@@ -91,8 +91,26 @@ nlohmann::json Simulation::run() {
     wall_seconds_ = seconds_since(t0);
     if (!analysis_.empty()) run_analysis(false);
     // after the analysis of this step, so that a resume continues with the next one
-    if (t_checkpoint_ >= 0 && out_ && time_ >= next_checkpoint_ - 0.5 * dt_ && step_ < nsteps)
+    bool checkpointed = false;
+    if (t_checkpoint_ >= 0 && out_ && time_ >= next_checkpoint_ - 0.5 * dt_ && step_ < nsteps) {
       write_checkpoint();
+      checkpointed = true;
+    }
+    if (opt_.stop && step_ < nsteps) {
+      if (const int sig = opt_.stop->load(std::memory_order_relaxed); sig != 0) {
+        if (t_checkpoint_ >= 0 && out_ && !checkpointed) {
+          write_checkpoint();
+          checkpointed = true;
+        }
+        if (tty_progress) std::fprintf(stderr, "\n");
+        wall_seconds_ = seconds_since(t0);
+        return {{"status", "interrupted"},
+                {"signal", sig},
+                {"steps", step_},
+                {"simulated_time", time_},
+                {"checkpoint", checkpointed}};
+      }
+    }
     if (tty_progress && seconds_since(last_progress) >= opt_.progress_interval) {
       last_progress = Timers::clock::now();
       const double rate = static_cast<double>(step_) / wall_seconds_;

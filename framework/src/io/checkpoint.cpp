@@ -169,7 +169,9 @@ void write(const std::string &out_dir, std::uint64_t step, const std::string &by
   if (ec) throw OutputError("cannot create folder '" + folder.string() + "': " + ec.message());
   const fs::path path = folder / file_name(step);
   const std::string tmp = path.string() + ".tmp." + std::to_string(static_cast<long long>(::getpid()));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // created anew, never through a link planted at the name (output.cpp, "Links")
+  (void)::unlink(tmp.c_str());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) fail_write("cannot write checkpoint", path.string(), errno);
   if (kill_at_write() == nth) {
     // the injected kill -9: half the bytes on disk (made durable), then gone

@@ -7,6 +7,17 @@
 // flush() publishes a copy of the complete prefix as NAME, finalize() renames the
 // partial file itself. A run that never reached finalize() therefore leaves NAME.partial
 // behind, which marks it as unfinished.
+//
+// Links: every file is created exclusively (O_CREAT | O_EXCL | O_NOFOLLOW) after whatever
+// stood at its name was removed, and no folder on the way below the run folder may be a
+// symbolic link, so a link planted in the folder never redirects a write elsewhere.
+//
+// Life of a folder: the constructor creates it if needed and takes its lock (run_lock.hpp)
+// but changes nothing else; commit() (after the start-up checks) removes the earlier run's
+// files; every file written after that is listed in .wetbed.files, the manifest the next
+// --overwrite removes.
+#include "io/run_lock.hpp"
+
 #include <wetbed/kernel/errors.hpp>
 #include <wetbed/kernel/output.hpp>
 
@@ -23,6 +34,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 #include <system_error>
 #include <vector>
@@ -58,6 +71,18 @@ long long nospace_after() {
   }();
   return limit;
 }
+
+// WETBED_FAULT_PUBLISH=1: finalize() fails with ENOSPC before it publishes the first
+// growing file, as a disk that fills up at the very end of a run would.
+bool publish_fault() {
+  static const bool on = [] {
+    const char *e = std::getenv("WETBED_FAULT_PUBLISH");
+    return e && *e && std::string(e) != "0";
+  }();
+  return on;
+}
+
+constexpr const char *kManifest = ".wetbed.files";
 
 [[noreturn]] void fail(const std::string &what, const std::string &path, int e) {
   throw OutputError(what + " '" + path + "': " + errno_text(e));
@@ -100,12 +125,20 @@ std::string temp_name(const std::string &path) {
   return path + ".tmp." + std::to_string(static_cast<long long>(::getpid()));
 }
 
+// Creates `path` anew for writing: whatever stood at the name (a stale file, a planted
+// symbolic link) is removed first, and the file is created exclusively without following
+// links. Returns the descriptor, or -1 with errno set.
+int create_fresh(const std::string &path) {
+  if (::unlink(path.c_str()) != 0 && errno != ENOENT) return -1;
+  return ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+}
+
 // Copies the file `src` to `dst` atomically (temp + fsync + rename).
 void copy_file_atomic(const std::string &src, const std::string &dst) {
-  const int in = ::open(src.c_str(), O_RDONLY | O_CLOEXEC);
+  const int in = ::open(src.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
   if (in < 0) fail("cannot read", src, errno);
   const std::string tmp = temp_name(dst);
-  const int out = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int out = create_fresh(tmp);
   if (out < 0) {
     const int e = errno;
     ::close(in);
@@ -214,7 +247,7 @@ int no_output(void *, const char *relpath, const void *, size_t, wb_error *err) 
 
 void write_file_atomic(const std::string &path, const std::string &data) {
   const std::string tmp = temp_name(path);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int fd = create_fresh(tmp);
   if (fd < 0) fail("cannot write", path, errno);
   int e = write_all(fd, data.data(), data.size());
   if (e == 0 && ::fsync(fd) != 0) e = errno;
@@ -254,6 +287,11 @@ struct OutputDir::Growing {
   ~Growing() { close_fd(); }
 };
 
+struct OutputDir::Lock {
+  explicit Lock(const std::string &dir) : lock(dir) {}
+  io::RunLock lock;
+};
+
 OutputDir::OutputDir(std::string dir, bool overwrite) {
   dir_ = std::move(dir);
   open_folder(overwrite, false);
@@ -261,6 +299,7 @@ OutputDir::OutputDir(std::string dir, bool overwrite) {
 
 OutputDir::OutputDir(std::string dir, Resume) {
   dir_ = std::move(dir);
+  resume_ = true;
   open_folder(false, true);
 }
 
@@ -276,40 +315,47 @@ void OutputDir::open_folder(bool overwrite, bool resume) {
 
   if (fs::exists(p, ec) && !fs::is_directory(p, ec))
     throw OutputError("output folder '" + dir_ + "' exists and is not a folder; choose another --out");
-  fs::create_directories(p, ec);
-  if (ec) throw OutputError("cannot create output folder '" + dir_ + "': " + ec.message());
-
-  if (resume) {
-    if (!fs::exists(p / "resolved.json", ec))
-      throw OutputError("'" + dir_ + "' holds no run to resume (no resolved.json)");
-    if (fs::exists(p / "summary.json", ec))
-      throw OutputError("the run in '" + dir_ + "' is complete (summary.json); nothing to resume");
-    fs::remove(p / "failure.json", ec);
+  if (resume && !fs::is_directory(p, ec))
+    throw OutputError("'" + dir_ + "' holds no run to resume (no such folder)");
+  // the folders created here, deepest first: removed again when the run never starts
+  for (fs::path q = p; !q.empty() && !fs::exists(q, ec); q = q.parent_path()) {
+    created_.push_back(q.string());
+    if (q == q.parent_path()) break;
   }
-  for (const char *marker : {"summary.json", "resolved.json"}) {
-    if (resume) break;
-    const fs::path m = p / marker;
-    if (!fs::exists(m, ec)) continue;
-    if (!overwrite)
-      throw OutputError("output folder '" + dir_ + "' already holds an earlier run (" + marker +
-                        "); pass --overwrite to replace it or choose another --out");
-    // Removed up front so that a new run that fails half-way never sits next to the
-    // old run's summary and looks complete.
-    if (!fs::remove(m, ec) && ec)
-      throw OutputError("cannot remove '" + m.string() + "' of the earlier run: " + ec.message());
-  }
+  try {
+    fs::create_directories(p, ec);
+    if (ec) throw OutputError("cannot create output folder '" + dir_ + "': " + ec.message());
 
-  // Probe: catches read-only folders and file systems, permissions and a full disk
-  // before any simulation time is spent.
-  const std::string probe =
-      (p / (".wetbed-probe." + std::to_string(static_cast<long long>(::getpid())))).string();
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw OutputError("output folder '" + dir_ + "' is not writable: " + errno_text(errno));
-  int e = write_all(fd, "wetbed\n", 7);
-  if (e == 0 && ::fsync(fd) != 0) e = errno;
-  if (::close(fd) != 0 && e == 0) e = errno;
-  ::unlink(probe.c_str());
-  if (e != 0) throw OutputError("output folder '" + dir_ + "' is not writable: " + errno_text(e));
+    // Probe: catches read-only folders and file systems, permissions and a full disk
+    // before any simulation time is spent.
+    const std::string probe =
+        (p / (".wetbed-probe." + std::to_string(static_cast<long long>(::getpid())))).string();
+    const int fd = create_fresh(probe);
+    if (fd < 0) throw OutputError("output folder '" + dir_ + "' is not writable: " + errno_text(errno));
+    int e = write_all(fd, "wetbed\n", 7);
+    if (e == 0 && ::fsync(fd) != 0) e = errno;
+    if (::close(fd) != 0 && e == 0) e = errno;
+    ::unlink(probe.c_str());
+    if (e != 0) throw OutputError("output folder '" + dir_ + "' is not writable: " + errno_text(e));
+
+    // from here on no other run may use the folder; every check below sees it settled
+    lock_ = std::make_unique<Lock>(dir_);
+
+    if (resume) {
+      if (!fs::exists(p / "resolved.json", ec))
+        throw OutputError("'" + dir_ + "' holds no run to resume (no resolved.json)");
+      if (fs::exists(p / "summary.json", ec))
+        throw OutputError("the run in '" + dir_ + "' is complete (summary.json); nothing to resume");
+    } else if (!overwrite) {
+      for (const char *marker : {"summary.json", "resolved.json"})
+        if (fs::exists(p / marker, ec))
+          throw OutputError("output folder '" + dir_ + "' already holds an earlier run (" + marker +
+                            "); pass --overwrite to replace it or choose another --out");
+    }
+  } catch (...) {
+    abandon();
+    throw;
+  }
 
   host_.ctx = this;
   host_.log = &host_log;
@@ -332,7 +378,21 @@ void OutputDir::open_folder(bool overwrite, bool resume) {
   host_.output_dir = dir_.c_str();
 }
 
+void OutputDir::abandon() noexcept {
+  lock_.reset();  // removes the lock file
+  for (const std::string &d : created_) {
+    std::error_code ec;
+    if (!fs::remove(d, ec) || ec) break;  // not empty (or gone): leave it and its parents
+  }
+  created_.clear();
+}
+
 OutputDir::~OutputDir() {
+  if (!committed_) {  // the run never started: the folder as it was
+    growing_.clear();
+    abandon();
+    return;
+  }
   // A run that ends without finalize() (an error unwinding) still publishes the complete
   // prefix of its time series, like a flush; NAME.partial stays as the mark of an
   // unfinished run.
@@ -342,28 +402,146 @@ OutputDir::~OutputDir() {
     host_log(nullptr, WB_LOG_WARN, (std::string("output: ") + e.what()).c_str());
   } catch (...) {
   }
+  if (manifest_fd_ >= 0) ::close(manifest_fd_);
+  growing_.clear();
+  lock_.reset();
+}
+
+void OutputDir::set_resume_lengths(std::map<std::string, std::uint64_t> lengths) {
+  std::lock_guard lock(output_mutex());
+  resume_lengths_ = std::move(lengths);
+}
+
+void OutputDir::commit() {
+  std::lock_guard lock(output_mutex());
+  commit_locked();
+}
+
+void OutputDir::commit_locked() {
+  if (committed_) return;
+  const fs::path p(dir_);
+  std::error_code ec;
+  if (resume_) {
+    fs::remove(p / "failure.json", ec);
+    std::ifstream in(p / kManifest);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty()) noted_.insert(line);
+  } else {
+    remove_earlier_run();
+  }
+  const std::string manifest = (p / kManifest).string();
+  manifest_fd_ = ::open(manifest.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (manifest_fd_ < 0) fail("cannot write", manifest, errno);
+  committed_ = true;
+  created_.clear();  // the folder now holds a run: it stays
+  if (resume_) apply_resume_lengths();
+}
+
+// Every file of the earlier run: what its manifest lists (and the NAME.partial of each),
+// the run's own files, its checkpoints, and stray NAME.partial / NAME.tmp.PID at the top.
+void OutputDir::remove_earlier_run() {
+  const fs::path p(dir_);
+  std::error_code ec;
+  auto remove = [&](const fs::path &f) {
+    if (!fs::remove(f, ec) && ec && ec != std::errc::no_such_file_or_directory)
+      throw OutputError("cannot remove '" + f.string() + "' of the earlier run: " + ec.message());
+  };
+  {
+    std::ifstream in(p / kManifest);
+    for (std::string line; std::getline(in, line);) {
+      fs::path rel;
+      try {
+        rel = checked_relpath(line);
+        check_no_links(rel.string());
+      } catch (const OutputError &) {
+        continue;  // not a name this folder's runs write
+      }
+      remove(p / rel);
+      remove(p / (rel.string() + ".partial"));
+      for (fs::path q = (p / rel).parent_path(); q != p && q.string().size() > p.string().size();
+           q = q.parent_path())
+        if (!fs::remove(q, ec) || ec) break;  // a folder the run created, now empty
+    }
+  }
+  for (const char *name : {"summary.json", "failure.json", "resolved.json", "wetbed.log"}) remove(p / name);
+  const fs::path ck = p / "checkpoints";
+  if (fs::is_symlink(fs::symlink_status(ck, ec))) remove(ck);  // not a run's: never written through
+  if (fs::is_directory(fs::symlink_status(ck, ec))) {
+    std::vector<fs::path> files;
+    for (const auto &e : fs::directory_iterator(ck, ec))
+      if (e.path().filename().string().find(".wbck") != std::string::npos) files.push_back(e.path());
+    for (const auto &f : files) remove(f);
+    fs::remove(ck, ec);  // when empty
+  }
+  auto stray = [](const std::string &n) {
+    if (n.size() > 8 && n.compare(n.size() - 8, 8, ".partial") == 0) return true;
+    const auto t = n.rfind(".tmp.");
+    return t != std::string::npos && t + 5 < n.size() &&
+           n.find_first_not_of("0123456789", t + 5) == std::string::npos;
+  };
+  std::vector<fs::path> strays;
+  for (const auto &e : fs::directory_iterator(p, ec))
+    if (!fs::is_directory(e.symlink_status()) && stray(e.path().filename().string()))
+      strays.push_back(e.path());
+  for (const auto &f : strays) remove(f);
+  remove(p / kManifest);
+}
+
+void OutputDir::note_file(const std::string &rel) {
+  if (!noted_.insert(rel).second) return;
+  const std::string line = rel + "\n";
+  const char *d = line.data();
+  std::size_t n = line.size();
+  while (n > 0) {
+    const ssize_t w = ::write(manifest_fd_, d, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot write", (fs::path(dir_) / kManifest).string(), errno);
+    }
+    d += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+
+void OutputDir::check_no_links(const std::string &rel) const {
+  fs::path q(dir_);
+  const fs::path r(rel);
+  for (auto it = r.begin(); it != r.end(); ++it) {
+    if (std::next(it) == r.end()) break;  // the file itself is replaced, never followed
+    q /= *it;
+    std::error_code ec;
+    if (fs::is_symlink(fs::symlink_status(q, ec)))
+      throw OutputError("cannot write '" + (fs::path(dir_) / r).string() + "': '" + q.string() +
+                        "' is a symbolic link; runs write only into real folders below their output folder");
+  }
 }
 
 void OutputDir::write(const std::string &relpath, const std::string &data) {
   const fs::path rel = checked_relpath(relpath);
   const fs::path full = fs::path(dir_) / rel;
   std::lock_guard lock(output_mutex());
+  commit_locked();
+  check_no_links(rel.string());
   make_parents(full);
+  note_file(rel.string());
   write_file_atomic(full.string(), data);
 }
 
 void OutputDir::append(const std::string &relpath, const std::string &data) {
   const fs::path rel = checked_relpath(relpath);
   std::lock_guard lock(output_mutex());
+  commit_locked();
   const std::string key = rel.string();
   auto it = growing_.find(key);
   if (it == growing_.end()) {
     auto g = std::make_unique<Growing>();
     const fs::path full = fs::path(dir_) / rel;
+    check_no_links(key);
     make_parents(full);
+    note_file(key);
     g->final_path = full.string();
     g->partial_path = g->final_path + ".partial";
-    g->fd = ::open(g->partial_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    g->fd = create_fresh(g->partial_path);
     if (g->fd < 0) fail("cannot create", g->partial_path, errno);
     // A complete file of an earlier (overwritten) run must not pass for this run's.
     std::error_code ec;
@@ -391,6 +569,7 @@ void OutputDir::finalize() {
   std::lock_guard lock(output_mutex());
   for (auto &[name, g] : growing_) {
     if (g->finished) continue;
+    if (publish_fault()) fail("cannot publish", g->final_path, ENOSPC);
     g->drain();
     if (::fsync(g->fd) != 0) fail("cannot write", g->partial_path, errno);
     const int fd = g->fd;
@@ -416,23 +595,26 @@ std::map<std::string, std::uint64_t> OutputDir::sync_growing() {
   return lengths;
 }
 
-void OutputDir::resume_growing(const std::map<std::string, std::uint64_t> &lengths) {
-  std::lock_guard lock(output_mutex());
-  for (const auto &[name, length] : lengths) {
+void OutputDir::apply_resume_lengths() {
+  for (const auto &[name, length] : resume_lengths_) {
     const fs::path rel = checked_relpath(name);
+    check_no_links(rel.string());
     auto g = std::make_unique<Growing>();
     g->final_path = (fs::path(dir_) / rel).string();
     g->partial_path = g->final_path + ".partial";
     std::error_code ec;
-    const bool partial = fs::exists(g->partial_path, ec);
+    const bool partial = fs::exists(fs::symlink_status(g->partial_path, ec));
     const std::string from = partial ? g->partial_path : g->final_path;
+    if (fs::is_symlink(fs::symlink_status(from, ec)))
+      throw OutputError("cannot resume '" + g->final_path + "': '" + from +
+                        "' is a symbolic link, not the run's file");
     const auto have = fs::file_size(from, ec);
     if (ec || have < length)
       throw OutputError("cannot resume '" + g->final_path + "': it " +
                         (ec ? std::string("is missing") : "holds " + std::to_string(have) + " bytes") +
                         ", the checkpoint needs its first " + std::to_string(length));
     if (!partial) copy_file_atomic(from, g->partial_path);
-    g->fd = ::open(g->partial_path.c_str(), O_WRONLY | O_CLOEXEC);
+    g->fd = ::open(g->partial_path.c_str(), O_WRONLY | O_NOFOLLOW | O_CLOEXEC);
     if (g->fd < 0) fail("cannot reopen", g->partial_path, errno);
     if (::ftruncate(g->fd, static_cast<off_t>(length)) != 0 ||
         ::lseek(g->fd, static_cast<off_t>(length), SEEK_SET) < 0)

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,10 @@ struct RunOptions {
   int threads = 0;                 // 0: OpenMP default
   bool progress = false;           // progress line on stderr
   double progress_interval = 1.0;  // s of wall time between progress lines
+  // Set (to a signal number) by a signal handler: run() stops after the current step,
+  // writes a checkpoint when the scene has checkpoints, and returns a summary with
+  // status "interrupted" (null: never stops early).
+  const std::atomic<int> *stop = nullptr;
 };
 
 // A pair stage bound to its model instance.
@@ -58,7 +63,9 @@ class Simulation {
   Simulation(Scene &&, OutputDir *, const RunOptions &) = delete;
   ~Simulation();
 
-  // Runs to scene.end. Throws NonFiniteError / PluginError; returns summary.json.
+  // Runs to scene.end (or to the step after opt.stop is set: then the summary has status
+  // "interrupted", "signal", "steps", "simulated_time" and "checkpoint"). Throws
+  // NonFiniteError / PluginError; returns summary.json.
   nlohmann::json run();
   // Advances one step (used by tests and run()).
   void step();
