@@ -160,6 +160,12 @@ int execute_run(const Scene &scene, OutputDir &out, RunOptions opt, const std::s
     throw;
   }
 
+  // stopped during start-up: nothing to keep, the folder as it was
+  if (const int sig = g_stop.load(); sig != 0 && !out.committed()) {
+    spdlog::error("interrupted by {} during start-up; the run did not start", signal_name(sig));
+    return 128 + sig;
+  }
+
   nlohmann::json summary;
   try {
     out.commit();
