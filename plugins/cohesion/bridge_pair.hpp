@@ -280,48 +280,74 @@ class BridgeModel {
     bool finite = true;
     for (std::size_t p0 = 0; p0 < b.n; p0 += kChunk) {
       const std::size_t n = std::min(b.n, p0 + kChunk) - p0;
-      rupture_distances<Wall>(gap + p0, b.bridge_volume + p0, b.rad_i + p0, b.rad_j + p0, b.r_eff + p0,
-                              b.rupture_distance + p0, n);
       film_ends<Wall>(b, p0, n, c);
-      if (hist)
-        for (std::size_t q = 0; q < n; ++q) c.ref[q] = hist[(p0 + q) * hs];
-      else
-        std::fill_n(c.ref, n, 0.0);
       forces<Wall, Lub::squeeze>({gap + p0, b.bridge_volume + p0, b.rad_i + p0, b.rad_j + p0, b.r_eff + p0,
                                   b.m_eff + p0, b.vn + p0, c.h_end, c.ref},
                                  c, n, b.dt);
       finite = add_forces<Lub::squeeze>(b, c, p0, n) && finite;
       if (hist)
-        for (std::size_t q = 0; q < n; ++q) hist[(p0 + q) * hs] = c.act[q] ? c.ref_out[q] : 0.0;
+        for (std::size_t q = 0; q < n; ++q) hist[(p0 + q) * hs] = c.ref_out[q];
     }
     if (!finite) report_non_finite(b);
   }
 
   // Where each pair's liquid ends (h_end) and whether it acts this step (act): a bridge
-  // up to its rupture distance S_c; a pair without one through the squeeze film of its
-  // particles' free films, from where the layers meet, h_i + h_j with h = L / (4 pi R^2)
-  // (a film spread evenly; walls are dry), now or within the step's drift (a fast pair
-  // crosses the film in less than a step: its impulse is still the film's).
+  // up to its rupture distance S_c (written to the batch here, in the same loop); a pair
+  // without one through the squeeze film of its particles' free films, from where the
+  // layers meet, h_i + h_j with h = L / (4 pi R^2) (a film spread evenly; walls are dry),
+  // now or within the step's drift (a fast pair crosses the film in less than a step: its
+  // impulse is still the film's).
   template <bool Wall>
-  WB_BRIDGE_CLONES void film_ends(const wb_pair_batch &b, std::size_t p0, std::size_t n,
-                                  FilmColumns &c) const {
-    const double *__restrict vol = b.bridge_volume + p0, *__restrict gap = b.gap + p0;
-    const double *__restrict Sc = b.rupture_distance + p0, *__restrict vn = b.vn + p0;
-    const double *__restrict ri = b.rad_i + p0, *__restrict rj = b.rad_j + p0;
+  void film_ends(const wb_pair_batch &b, std::size_t p0, std::size_t n, FilmColumns &c) const {
     static const double kNoFilm[kChunk] = {};
-    const double *__restrict li = b.liquid_i ? b.liquid_i + p0 : kNoFilm;
-    const double *__restrict lj = b.liquid_j && !Wall ? b.liquid_j + p0 : kNoFilm;
-    const double h_min = bp_.lub.min_gap, dt = b.dt, k = 1.0 / (4.0 * kPi);
-    double *__restrict h_end = c.h_end;
-    std::uint32_t *__restrict act = c.act;
+    const double *li = b.liquid_i ? b.liquid_i + p0 : kNoFilm;
+    const double *lj = b.liquid_j && !Wall ? b.liquid_j + p0 : kNoFilm;
+    static const double kNoHistory[kChunk] = {};  // no history: no x*_ref ("none")
+    const double *ref = b.hist ? b.hist + p0 * b.hist_stride : kNoHistory;
+    const std::size_t ref_stride = b.hist ? b.hist_stride : 1;
+    film_ends<Wall>(n, b.dt, b.bridge_volume + p0, b.gap + p0, b.vn + p0, b.rad_i + p0, b.rad_j + p0,
+                    b.r_eff + p0, li, lj, ref, ref_stride, b.rupture_distance + p0, c.h_end, c.act, c.ref);
+  }
+  // (the columns as __restrict parameters, which GCC honours, unlike __restrict locals:
+  // the loop vectorises)
+  template <bool Wall>
+  WB_BRIDGE_CLONES void film_ends(std::size_t n, double dt, const double *__restrict vol,
+                                  const double *__restrict gap, const double *__restrict vn,
+                                  const double *__restrict ri, const double *__restrict rj,
+                                  const double *__restrict r_eff, const double *__restrict li,
+                                  const double *__restrict lj, const double *__restrict ref_in,
+                                  std::size_t ref_stride, double *__restrict Sc, double *__restrict h_end,
+                                  std::uint32_t *__restrict act, double *__restrict ref) const {
+    // one loop per rule, as in rupture_distances
+    if (bp_.rupture == Rupture::lian)
+      film_ends<Wall, Rupture::lian>(n, dt, vol, gap, vn, ri, rj, r_eff, li, lj, ref_in, ref_stride, Sc,
+                                     h_end, act, ref);
+    else
+      film_ends<Wall, Rupture::willett>(n, dt, vol, gap, vn, ri, rj, r_eff, li, lj, ref_in, ref_stride, Sc,
+                                        h_end, act, ref);
+  }
+  template <bool Wall, Rupture Rule>
+  WB_BRIDGE_INLINE void film_ends(std::size_t n, double dt, const double *__restrict vol,
+                                  const double *__restrict gap, const double *__restrict vn,
+                                  const double *__restrict ri, const double *__restrict rj,
+                                  const double *__restrict r_eff, const double *__restrict li,
+                                  const double *__restrict lj, const double *__restrict ref_in,
+                                  std::size_t ref_stride, double *__restrict Sc, double *__restrict h_end,
+                                  std::uint32_t *__restrict act, double *__restrict ref) const {
+    const double h_min = bp_.lub.min_gap, k = 1.0 / (4.0 * kPi), theta = bp_.theta;
     for (std::size_t q = 0; q < n; ++q) {
       const bool bridge = vol[q] > 0.0;
+      // a stand-in volume for pairs without a bridge keeps the cube root off zero
+      const double root = cbrt_positive(bridge ? vol[q] : 1.0);
+      const double S_c = rupture_distance(Rule, theta, shape<Wall>(ri[q], rj[q], r_eff[q]).R, root);
+      Sc[q] = bridge ? S_c : Sc[q];  // written for bridges only (a blend, no branch)
       double onset = k * li[q] / (ri[q] * ri[q]);
       if constexpr (!Wall) onset += k * lj[q] / (rj[q] * rj[q]);
-      h_end[q] = bridge ? Sc[q] : onset;
+      h_end[q] = bridge ? S_c : onset;
       // (a bridge with a NaN gap acts: its NaN force stops the run)
       const bool film = (onset > h_min) & (gap[q] - dt * std::max(vn[q], 0.0) < onset);
-      act[q] = static_cast<std::uint32_t>(bridge ? !(gap[q] > Sc[q]) : film);
+      act[q] = static_cast<std::uint32_t>(bridge ? !(gap[q] > S_c) : film);
+      ref[q] = ref_in[q * ref_stride];  // the carried x*_ref (the law's history slot)
     }
   }
 
@@ -488,11 +514,11 @@ class BridgeModel {
           c.xf[q] = xf;
           c.ref_used[q] = ref;
           c.fl[q] = 0.0;
-          // the next x*_ref: kept while the pair is live, also outside the film (a pair
+          // the next x*_ref: kept while the pair acts, also outside the film (a pair
           // that leaves solid overlap past h_min within a step still pays the film it
-          // crossed); never 0 (the history's "none"), which max(., h_min/2) ensures
-          // without changing Phi (flat below h_min)
-          c.ref_out[q] = std::max(xf, 0.5 * h_min);
+          // crossed), then never 0 (the history's "none"), which max(., h_min/2)
+          // ensures without changing Phi (flat below h_min); "none" once it stops acting
+          c.ref_out[q] = c.act[q] != 0 ? std::max(xf, 0.5 * h_min) : 0.0;
           c.hard[q] = static_cast<std::uint32_t>(SqueezeFilm::touches(ref, xf, h_min, h_end)) & c.act[q];
           // the tangential film only where the gap is open and liquid fills it
           k.tangential = (S > 0.0) & (S < h_end) & (c.act[q] != 0) ? k.tangential : 0.0;

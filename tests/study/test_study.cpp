@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -160,6 +164,17 @@ TEST(Study, TwoVariantsGiveTwoRunFoldersAndATableOfObservablesCostAndErrors) {
   auto again = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--quiet"});
   EXPECT_EQ(again.exit_code, 4) << again.output;
   EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << again.output;
+  // ... but not a variant folder a run is writing in (its lock held, here by this process)
+  {
+    const int fd = ::open((out / "e09" / ".wetbed.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    again = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--quiet", "--overwrite"});
+    ::close(fd);
+    EXPECT_EQ(again.exit_code, 4) << again.output;
+    EXPECT_NE(again.output.find("in use by another wetbed run"), std::string::npos) << again.output;
+    EXPECT_TRUE(fs::exists(out / "e09" / "summary.json")) << "the folder in use was removed";
+  }
   again = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--quiet", "--overwrite"});
   EXPECT_EQ(again.exit_code, 0) << again.output;
 }

@@ -2,6 +2,7 @@
 // scene file in its own folder, `jobs` at once; a variant that fails (non-finite, crash)
 // is recorded with its exit status and error and the others go on.
 #include "app/study_parts.hpp"
+#include "io/run_lock.hpp"
 
 #include "scene/scene_check.hpp"
 
@@ -22,6 +23,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -208,7 +210,12 @@ void prepare_folders(std::vector<Variant> &vs, const fs::path &out, const StudyO
   if (!taken.empty() && !opt.overwrite && !opt.keep_completed)
     throw OutputError("the variant folder(s) " + detail::join(taken) +
                       " hold an earlier run; pass --overwrite, --keep-completed or another --out");
-  for (const auto &d : taken) fs::remove_all(d);  // nothing stale may reach the table
+  // nothing stale may reach the table; but no folder is removed while a run writes in
+  // any of them (every lock taken first)
+  std::vector<std::unique_ptr<io::RunLock>> locks;
+  for (const auto &d : taken) locks.push_back(std::make_unique<io::RunLock>(d));
+  for (const auto &d : taken) fs::remove_all(d);
+  locks.clear();
   fs::create_directories(out);
   for (const Variant &v : vs) {
     if (v.kept) continue;
