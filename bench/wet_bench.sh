@@ -44,7 +44,7 @@ PY
 )"
 end="$("$PY" -c 'import json,sys; print(repr(int(sys.argv[1]) * json.load(open(sys.argv[2]))["time"]["dt"]))' "$NSTEPS" "$STATE")"
 wet_args=(--set "effects.cohesion=$cohesion")
-[[ -n "${PLUGIN_PATH:-}" ]] && wet_args+=(--set "plugins.search_paths=[\"$(cd "$PLUGIN_PATH" && pwd)\"]")
+[[ -n "${PLUGIN_PATH:-}" ]] && wet_args+=(--allow-scene-plugins --set "plugins.search_paths=[\"$(cd "$PLUGIN_PATH" && pwd)\"]")
 
 run() {  # run NAME [args...]
   local name="$1" pin=()

@@ -58,8 +58,23 @@ wb_loader_test_lib(wbt_faulty SDK SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/fau
 # the good one
 wb_loader_test_lib(wbt_good SDK SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/good.cpp DIR ${WB_LOADER_GOOD_DIR})
 
+# what a scene's plugins.search_paths may bring (test_scene_plugins.cpp): a library whose
+# initialiser leaves a marker file, and one redefining a model of the build's plugins
+set(WB_SCENE_FOLDER_DIR ${CMAKE_CURRENT_BINARY_DIR}/scene_folder)
+set(WB_SHADOW_FOLDER_DIR ${CMAKE_CURRENT_BINARY_DIR}/shadow_folder)
+wb_loader_test_lib(wbt_scene_marker SOURCE ${_hm} DIR ${WB_SCENE_FOLDER_DIR}
+  DEFS WB_TEST_CONSTRUCTOR_MARKER WB_TEST_MODEL_NAME="scene_folder_model" WB_TEST_FAMILY="scene_folder")
+wb_loader_test_lib(wbt_shadow SOURCE ${_hm} DIR ${WB_SHADOW_FOLDER_DIR}
+  DEFS WB_TEST_MODEL_NAME="linear_spring_dashpot" WB_TEST_FAMILY="shadow")
+
 wetbed_add_test(test_plugin_loading SOURCES test_plugin_loading.cpp test_suggest.cpp LABELS plugin_loading)
 target_compile_definitions(test_plugin_loading PRIVATE
   WB_LOADER_BROKEN_DIR="${WB_LOADER_BROKEN_DIR}"
   WB_LOADER_GOOD_DIR="${WB_LOADER_GOOD_DIR}")
 add_dependencies(test_plugin_loading ${_wb_loader_libs})
+
+wetbed_add_test(test_scene_plugins SOURCES test_scene_plugins.cpp LABELS plugin_loading)
+target_compile_definitions(test_scene_plugins PRIVATE
+  WB_SCENE_FOLDER_DIR="${WB_SCENE_FOLDER_DIR}"
+  WB_SHADOW_FOLDER_DIR="${WB_SHADOW_FOLDER_DIR}")
+add_dependencies(test_scene_plugins wbt_scene_marker wbt_shadow)

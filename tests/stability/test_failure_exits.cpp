@@ -45,7 +45,8 @@ json nan_scene(int after) {
 
 TEST(FailureExits, NonFiniteForceExitsThreeNamingStageModelParticlesAndStep) {
   constexpr int kAfter = 25;
-  const auto r = wbtest::run_scene(write_scene("nan_scene", nan_scene(kAfter)).string(), "nan_run", {});
+  const auto r = wbtest::run_scene(write_scene("nan_scene", nan_scene(kAfter)).string(), "nan_run", {},
+                                   {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("contact.normal"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("nan_after"), std::string::npos) << r.output;
@@ -69,7 +70,8 @@ TEST(FailureExits, NonFiniteForceExitsThreeNamingStageModelParticlesAndStep) {
 
 // Without the poison the same scene completes: the exit 3 above is the NaN's doing.
 TEST(FailureExits, SameSceneWithoutNaNCompletes) {
-  const auto r = wbtest::run_scene(write_scene("nan_scene_ok", nan_scene(1000000)).string(), "nan_ok", {});
+  const auto r = wbtest::run_scene(write_scene("nan_scene_ok", nan_scene(1000000)).string(), "nan_ok", {},
+                                   {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(r.dir / "summary.json"));
   EXPECT_FALSE(fs::exists(r.dir / "failure.json"));
@@ -81,7 +83,8 @@ TEST(FailureExits, InvalidSceneExitsTwoListingEveryIssue) {
   j["neighbour"] = {{"skn", 1e-4}};              // unknown key, did you mean skin
   j["particles"][0]["material"] = "glas";        // unknown material, did you mean glass
   j["effects"]["contact"]["normal"]["kk"] = 10;  // unknown model parameter
-  const auto r = wbtest::run_scene(write_scene("invalid_scene", j).string(), "invalid_run", {});
+  const auto r = wbtest::run_scene(write_scene("invalid_scene", j).string(), "invalid_run", {},
+                                   {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("4 problems"), std::string::npos) << r.output;
   for (const char *path : {"time.dt", "neighbour.skn", "particles[0].material", "effects.contact.normal.kk"})
@@ -195,7 +198,8 @@ TEST(FailureExits, MissingOrBrokenPluginLibraryExitsTwoSayingWhy) {
   std::ofstream(dir / "broken" / "libwetbed_acme.so") << "not an ELF file";
   j["plugins"]["search_paths"] = {(dir / "no_such_folder").string(), (dir / "broken").string()};
   j["effects"]["contact"]["normal"] = {{"model", "acme_linear_elastic"}, {"k", 1000}};
-  const auto r = wbtest::run_scene(write_scene("missing_plugin_scene", j).string(), "missing_plugin_run", {});
+  const auto r = wbtest::run_scene(write_scene("missing_plugin_scene", j).string(), "missing_plugin_run", {},
+                                   {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   for (const char *what : {"effects.contact.normal.model", "acme_linear_elastic", "no_such_folder",
                            "folder not found", "libwetbed_acme.so"})
@@ -209,7 +213,8 @@ TEST(FailureExits, MoreParticlesThanTheRegionHoldsExitsTwo) {
   json j = nan_scene(10);
   j["particles"] = {{{"material", "glass"}, {"insert", "random_pack"}, {"count", 5000}},
                     {{"material", "glass"}, {"insert", "lattice"}, {"count", 400}, {"spacing", 3.1e-3}}};
-  const auto r = wbtest::run_scene(write_scene("too_many_scene", j).string(), "too_many_run", {});
+  const auto r = wbtest::run_scene(write_scene("too_many_scene", j).string(), "too_many_run", {},
+                                   {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("particles[0].count"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("do not fit"), std::string::npos) << r.output;

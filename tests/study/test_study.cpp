@@ -317,7 +317,8 @@ TEST(Study, AFailingVariantIsReportedAndTheOthersRun) {
          {"effects.contact.normal", {{"model", "nan_after"}, {"k", 1000}, {"after", 0}}}}}});
   const fs::path study = write_study("study_fail", j);
   const fs::path out = study.parent_path() / "out";
-  const auto r = wbtest::run_wetbed({"study", study.string(), "--out", out.string(), "--quiet"});
+  const auto r = wbtest::run_wetbed(
+      {"study", study.string(), "--out", out.string(), "--quiet", "--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 4) << r.output;
   const Table t = read_table(out / "study.csv");
   ASSERT_EQ(t.rows.size(), 3u);

@@ -8,6 +8,7 @@
 
 #include "run_helpers.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -488,27 +489,83 @@ TEST(SceneFiles, MalformedJsonGivesLineAndColumn) {
   }
 }
 
-TEST(SceneFiles, LoadSceneResolvesSearchPathsAgainstTheSceneFolder) {
-  const fs::path dir = scratch("load");
+// The user's consent to load a scene's plugin folders, for one test.
+struct AllowScenePlugins {
+  AllowScenePlugins() { PluginRegistry::set_scene_plugins_allowed(true); }
+  ~AllowScenePlugins() { PluginRegistry::set_scene_plugins_allowed(false); }
+};
+
+// A private copy of the contact plugin in `dir`/myplugins and a scene in `dir`/scenes
+// naming it relatively.
+fs::path scene_with_private_plugins(const std::string &tag, bool override_builtin) {
+  const fs::path dir = scratch(tag);
   fs::create_directories(dir / "scenes");
-  // a private copy of the contact plugin beside the scene: it must be the one used
   fs::create_directories(dir / "myplugins");
   fs::copy_file(fs::path(WETBED_TEST_PLUGIN_DIR) / "libwetbed_contact.so",
                 dir / "myplugins" / "libwetbed_contact.so");
   json j = base_scene();
   j["plugins"] = {{"search_paths", {"../myplugins"}}};
+  if (override_builtin) j["plugins"]["override_builtin"] = true;
   write(dir / "scenes" / "scene.json", j.dump(2));
+  return dir;
+}
+
+TEST(SceneFiles, LoadSceneResolvesSearchPathsAgainstTheSceneFolder) {
+  const AllowScenePlugins consent;
+  const fs::path dir = scene_with_private_plugins("load", true);
   PluginRegistry reg;
   const Scene s = load_scene((dir / "scenes" / "scene.json").string(), {"time.end=0.02"}, reg);
   const std::string want = (fs::absolute(dir) / "myplugins").lexically_normal().string();
   ASSERT_EQ(s.plugin_search_paths.size(), 1u);
   EXPECT_EQ(s.plugin_search_paths[0], want);
   EXPECT_EQ(s.resolved["plugins"]["search_paths"][0], want);
+  EXPECT_EQ(s.resolved["plugins"]["override_builtin"], true);
   EXPECT_EQ(s.end, 0.02);
   ASSERT_TRUE(s.contact_normal);
   const std::string canon = fs::canonical(want).string();
   ASSERT_FALSE(reg.searched().empty());
-  EXPECT_EQ(reg.searched().front(), canon);  // the scene's folders come first
-  // the model came from the scene's own folder, not the build's plugin folder
+  EXPECT_EQ(reg.searched().back(), canon);  // the scene's folders come after the trusted ones
+  // plugins.override_builtin: the model came from the scene's own folder, and says so
   EXPECT_EQ(fs::path(s.contact_normal->model->library_path).parent_path().string(), canon);
+  EXPECT_FALSE(s.contact_normal->model->trusted);
+  bool reported = false;
+  for (const auto &m : s.resolved["models"])
+    if (m["path"] == "effects.contact.normal") reported = m.value("from_scene_folder", false);
+  EXPECT_TRUE(reported) << s.resolved["models"].dump();
+  ASSERT_FALSE(s.warnings.empty());
+  EXPECT_EQ(s.warnings[0].path, "plugins.search_paths[0]");
+  EXPECT_NE(s.warnings[0].message.find("--allow-scene-plugins"), std::string::npos);
+}
+
+// A scene's plugin folder is code: without the user's consent it is not loaded (an
+// error naming the key and the flag), and with it a model of the same name as a trusted
+// one is an error unless the scene sets plugins.override_builtin.
+TEST(SceneFiles, SceneFolderPluginsNeedConsentAndNeverShadowABuiltInSilently) {
+  const fs::path dir = scene_with_private_plugins("untrusted", false);
+  const std::string file = (dir / "scenes" / "scene.json").string();
+  {
+    PluginRegistry reg;
+    try {
+      (void)load_scene(file, {}, reg);
+      ADD_FAILURE() << "a scene's plugin folder loaded without consent";
+    } catch (const InputError &e) {
+      ASSERT_EQ(e.issues().size(), 1u) << e.what();
+      EXPECT_EQ(e.issues()[0].path, "plugins.search_paths[0]");
+      EXPECT_NE(e.issues()[0].message.find("--allow-scene-plugins"), std::string::npos) << e.what();
+    }
+    for (const LoadedModel *m : reg.models()) EXPECT_TRUE(m->trusted) << m->library_path;
+    EXPECT_EQ(
+        std::count(reg.searched().begin(), reg.searched().end(), fs::canonical(dir / "myplugins").string()),
+        0);
+  }
+  const AllowScenePlugins consent;
+  PluginRegistry reg;
+  try {
+    (void)load_scene(file, {}, reg);
+    ADD_FAILURE() << "a scene's model replaced a built-in one without plugins.override_builtin";
+  } catch (const InputError &e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("plugins.override_builtin"), std::string::npos) << what;
+    EXPECT_NE(what.find("already defined by"), std::string::npos) << what;
+  }
 }

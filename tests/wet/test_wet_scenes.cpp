@@ -88,7 +88,8 @@ TEST(WetScenes, PileWritesLiquidBudgetAndForceRatio) {
   std::filesystem::create_directories(dir);
   const auto scene = dir / "pile.json";
   std::ofstream(scene) << pile_scene().dump(2);
-  const auto r = wbtest::run_scene(scene.string(), "wet_pile_run", {}, {"--threads", "2"});
+  const auto r =
+      wbtest::run_scene(scene.string(), "wet_pile_run", {}, {"--threads", "2", "--allow-scene-plugins"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json s = wbtest::read_json(r.dir / "summary.json");
   const json &l = s.at("liquid");

@@ -35,10 +35,11 @@ const char *kUsage = R"(wetbed — CFD-DEM for wet granular-gas flows
 
 usage:
   wetbed run SCENE [--out DIR] [--set PATH=VALUE ...] [--threads N] [--overwrite] [--quiet]
-  wetbed run --resume DIR [--threads N] [--allow-changed-diagnostics] [--quiet]
-  wetbed check SCENE [--set PATH=VALUE ...] [--print]
+               [--allow-scene-plugins]
+  wetbed run --resume DIR [--threads N] [--allow-changed-diagnostics] [--allow-scene-plugins] [--quiet]
+  wetbed check SCENE [--set PATH=VALUE ...] [--print] [--allow-scene-plugins]
   wetbed study STUDY [--out DIR] [--set PATH=VALUE ...] [--jobs N] [--threads N] [--only NAME,...]
-               [--overwrite | --keep-completed] [--print]
+               [--overwrite | --keep-completed] [--print] [--allow-scene-plugins]
   wetbed plugins [--json] [--path DIR ...]
   wetbed describe MODEL [--json]
   wetbed eval KIND MODEL --set KEY=VALUE ... [--sweep KEY=START:STOP:N ...]
@@ -59,6 +60,9 @@ usage:
                      plugins and thread count come from the checkpoint)
   --allow-changed-diagnostics
                      resume even though analysis models have new versions
+  --allow-scene-plugins
+                     load the plugin folders a scene (or a checkpoint) names in
+                     plugins.search_paths: a plugin is code that runs with your rights
 
 exit codes: 0 ok, 2 invalid input, 3 the run turned non-finite, 4 runtime/output error
             (study: 4 when one or more variants failed; the table says which and why)
@@ -106,6 +110,8 @@ Args parse_args(int argc, char **argv) {
       a.resume = value(k, s);
     else if (s == "--allow-changed-diagnostics")
       a.allow_changed_diagnostics = true;
+    else if (s == "--allow-scene-plugins")
+      PluginRegistry::set_scene_plugins_allowed(true);
     else if (s == "--threads" || s == "--jobs") {
       const std::string t = value(k, s);
       int n = -1;

@@ -7,6 +7,7 @@
 
 #include <wetbed/kernel/errors.hpp>
 #include <wetbed/kernel/output.hpp>
+#include <wetbed/kernel/registry.hpp>
 
 #include <spdlog/spdlog.h>
 
@@ -97,9 +98,17 @@ std::string exit_status_name(int code) {
 void run_variant(Variant &v, const std::string &exe, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path log = v.dir / "run.log";
-  const int status = spawn_wait({exe, "run", (v.dir / "scene.json").string(), "--out", v.dir.string(),
-                                 "--threads", std::to_string(threads), "--quiet"},
-                                log, false, &v.cpu_seconds);
+  std::vector<std::string> args{exe,
+                                "run",
+                                (v.dir / "scene.json").string(),
+                                "--out",
+                                v.dir.string(),
+                                "--threads",
+                                std::to_string(threads),
+                                "--quiet"};
+  // the consent given to the study covers its variants' runs
+  if (PluginRegistry::scene_plugins_allowed()) args.push_back("--allow-scene-plugins");
+  const int status = spawn_wait(args, log, false, &v.cpu_seconds);
   v.run_seconds = seconds_since(t0);
   // the costs only this process measured, for a later --keep-completed
   try {

@@ -66,6 +66,13 @@ struct Elf {
 // Reads `path` as a 64-bit little-endian ELF shared object (the only kind this host can
 // dlopen on the supported architectures) up to its section headers. Returns a reason or "".
 std::string read_headers(const std::string &path, Elf &e) {
+  // the size first: the whole file is read below, and no plugin is a gigabyte
+  boost::system::error_code ec;
+  const auto bytes = boost::filesystem::file_size(path, ec);
+  if (ec) return "cannot read file size: " + ec.message();
+  if (bytes > kMaxPluginFileBytes)
+    return std::to_string(bytes) + " bytes, larger than a plugin may be (" +
+           std::to_string(kMaxPluginFileBytes >> 20) + " MiB)";
   std::ifstream f(path, std::ios::binary);
   if (!f) return "cannot open file";
   e.d.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());

@@ -28,6 +28,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -218,26 +219,57 @@ bool PluginRegistry::load_library(const std::string &path) {
   if (auto r = host::check_plugin_desc(desc, stamp); !r.empty()) return fail(r);
   const auto copies = copy_model_descs(*desc);
   if (auto r = host::check_models(copies); !r.empty()) return fail(r);
-  // the first definition of a name wins; a later one is a failure naming both files
+  // the first definition of a name wins; a later one is a failure naming both files. A
+  // scene's library never shadows a trusted one silently: it replaces it when the scene
+  // asked for that, else it is a conflict that load_scene reports as an error.
   bool any = false;
   for (const auto &m : copies) {
-    if (const LoadedModel *prev = find(m->name)) {
-      failures_.push_back({file, "model '" + std::string(m->name) + "' is already defined by " +
-                                     prev->library_path + "; this definition is ignored"});
-      continue;
-    }
     LoadedModel lm;
     lm.desc = m.get();
     lm.desc_copy = m;
     lm.library_path = file;
     lm.family = desc->library;
     lm.library = lib;
+    lm.trusted = !untrusted_;
+    if (const LoadedModel *prev = find(m->name)) {
+      if (untrusted_ && prev->trusted && replace_) {
+        spdlog::warn("model '{}' of {} replaces the one of {} (plugins.override_builtin)", m->name, file,
+                     prev->library_path);
+        *const_cast<LoadedModel *>(prev) = std::move(lm);
+        any = true;
+        continue;
+      }
+      const LoadFailure f{file, "model '" + std::string(m->name) + "' is already defined by " +
+                                    prev->library_path + "; this definition is ignored"};
+      if (untrusted_ && prev->trusted) conflicts_.push_back(f);
+      failures_.push_back(f);
+      continue;
+    }
     models_.push_back(std::move(lm));
     any = true;
   }
   spdlog::debug("plugin {} loaded ({} models)", file, desc->n_models);
   return any;
 }
+
+void PluginRegistry::load_untrusted_directories(const std::vector<std::string> &dirs, bool replace) {
+  untrusted_ = true;
+  replace_ = replace;
+  try {
+    load_directories(dirs);
+  } catch (...) {
+    untrusted_ = replace_ = false;
+    throw;
+  }
+  untrusted_ = replace_ = false;
+}
+
+namespace {
+std::atomic<bool> g_scene_plugins_allowed{false};
+}  // namespace
+
+void PluginRegistry::set_scene_plugins_allowed(bool allowed) { g_scene_plugins_allowed = allowed; }
+bool PluginRegistry::scene_plugins_allowed() { return g_scene_plugins_allowed; }
 
 const LoadedModel *PluginRegistry::find(std::string_view name) const {
   for (const auto &m : models_)

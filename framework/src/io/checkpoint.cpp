@@ -230,14 +230,23 @@ Scene resume_scene(const Sections &s, PluginRegistry &registry, bool allow_chang
   json scene = meta.at("scene");
   const json saved_models = meta.at("models");
   scene.erase("models");
+  // the checkpoint's plugin folders are as untrusted as a scene's (registry.hpp)
   std::vector<std::string> dirs;
-  if (scene.contains("plugins") && scene["plugins"].contains("search_paths"))
-    for (const auto &d : scene["plugins"]["search_paths"]) dirs.push_back(d.get<std::string>());
-  for (auto &d : PluginRegistry::default_search_paths()) dirs.push_back(d);
-  registry.load_directories(dirs);
+  bool override_builtin = false;
+  std::vector<Issue> found, warnings;
+  if (const json *p = scene.is_object() && scene.contains("plugins") ? &scene["plugins"] : nullptr;
+      p && p->is_object()) {
+    if (p->contains("search_paths") && (*p)["search_paths"].is_array())
+      for (const auto &d : (*p)["search_paths"])
+        if (d.is_string() && !d.get<std::string>().empty()) dirs.push_back(d.get<std::string>());
+    override_builtin = p->value("override_builtin", json(false)) == json(true);
+  }
+  load_plugin_folders(dirs, override_builtin, "the checkpoint's scene", registry, found, warnings);
+  if (!found.empty()) throw InputError(std::move(found));
   Scene now;
   try {
     now = resolve_scene(scene, registry);
+    now.warnings.insert(now.warnings.begin(), warnings.begin(), warnings.end());
   } catch (const InputError &e) {
     std::vector<Issue> issues = e.issues();
     for (Issue &i : issues)

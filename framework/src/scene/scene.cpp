@@ -6,6 +6,7 @@
 #include <wetbed/kernel/errors.hpp>
 #include <wetbed/kernel/scene.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -281,6 +282,52 @@ Scene load_scene(const std::string &path, const std::vector<std::string> &sets, 
   return load_scene_json(scene, path, registry, std::move(issues));
 }
 
+void load_plugin_folders(const std::vector<std::string> &dirs, bool override_builtin,
+                         const std::string &where, PluginRegistry &registry, std::vector<Issue> &issues,
+                         std::vector<Issue> &warnings) {
+  namespace fs = std::filesystem;
+  const std::vector<std::string> trusted = PluginRegistry::default_search_paths();
+  registry.load_directories(trusted);
+  auto same_folder = [](const std::string &a, const std::string &b) {
+    std::error_code ec;
+    return fs::equivalent(a, b, ec) && !ec;
+  };
+  std::vector<std::string> untrusted;
+  std::vector<std::size_t> index;  // of each untrusted folder in `dirs`
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    if (std::any_of(trusted.begin(), trusted.end(), [&](const auto &t) { return same_folder(dirs[i], t); }))
+      continue;  // a trusted folder named again: loaded above
+    untrusted.push_back(dirs[i]);
+    index.push_back(i);
+  }
+  if (untrusted.empty()) return;
+  auto at = [&](std::size_t k) { return "plugins.search_paths[" + std::to_string(index[k]) + "]"; };
+  if (!PluginRegistry::scene_plugins_allowed()) {
+    for (std::size_t k = 0; k < untrusted.size(); ++k)
+      issues.push_back({at(k), json(untrusted[k]).dump(),
+                        where + " names a plugin folder, and a plugin is code that runs with your rights: "
+                                "it is loaded only with --allow-scene-plugins (or list the folder in "
+                                "WETBED_PLUGIN_PATH)"});
+    return;
+  }
+  const std::size_t before = registry.conflicts().size();
+  for (std::size_t k = 0; k < untrusted.size(); ++k) {
+    registry.load_untrusted_directories({untrusted[k]}, override_builtin);
+    std::vector<std::string> names;
+    for (const LoadedModel *m : registry.models())
+      if (!m->trusted && m->library_path.rfind(fs::weakly_canonical(untrusted[k]).string() + "/", 0) == 0)
+        names.push_back(std::string(m->desc->name) + "@" + m->desc->version);
+    warnings.push_back({at(k), json(untrusted[k]).dump(),
+                        "plugin code loaded from " + where + "'s folder (--allow-scene-plugins): " +
+                            (names.empty() ? std::string("no models") : detail::join(names, ", "))});
+  }
+  for (std::size_t c = before; c < registry.conflicts().size(); ++c)
+    issues.push_back({"plugins.search_paths", "",
+                      registry.conflicts()[c].path + ": " + registry.conflicts()[c].reason +
+                          ": a scene's plugin may not replace a trusted model silently; set "
+                          "plugins.override_builtin: true to let it"});
+}
+
 Scene load_scene_json(json &scene, const std::string &origin, PluginRegistry &registry,
                       std::vector<Issue> issues) {
   namespace fs = std::filesystem;
@@ -288,6 +335,7 @@ Scene load_scene_json(json &scene, const std::string &origin, PluginRegistry &re
   // resolved scene (written beside the outputs) still points at them. Wrong types are
   // left for validation to report.
   std::vector<std::string> dirs;
+  bool override_builtin = false;
   const fs::path folder = fs::absolute(fs::path(origin)).parent_path();
   if (scene.is_object() && scene.contains("plugins") && scene["plugins"].is_object()) {
     json &plugins = scene["plugins"];
@@ -299,10 +347,13 @@ Scene load_scene_json(json &scene, const std::string &origin, PluginRegistry &re
         p = dir.string();
         dirs.push_back(dir.string());
       }
+    override_builtin = plugins.value("override_builtin", json(false)) == json(true);
   }
-  for (auto &d : PluginRegistry::default_search_paths()) dirs.push_back(d);
-  registry.load_directories(dirs);
-  return detail::resolve_with(scene, registry, std::move(issues));
+  std::vector<Issue> warnings;
+  load_plugin_folders(dirs, override_builtin, "the scene", registry, issues, warnings);
+  Scene s = detail::resolve_with(scene, registry, std::move(issues));
+  s.warnings.insert(s.warnings.begin(), warnings.begin(), warnings.end());
+  return s;
 }
 
 }  // namespace wetbed

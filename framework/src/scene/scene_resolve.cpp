@@ -40,7 +40,7 @@ const std::vector<Key> kRootKeys = {
     {"time", true},           {"gravity"},     {"neighbour"},   {"materials", true},
     {"particles", true},      {"walls"},       {"body_forces"}, {"effects", true},
     {"checkpoint"},           {"fluid"}};
-const std::vector<Key> kPluginsKeys = {{"search_paths"}};
+const std::vector<Key> kPluginsKeys = {{"search_paths"}, {"override_builtin"}};
 const std::vector<Key> kRegionKeys = {{"lo", true}, {"hi", true}};
 const std::vector<Key> kTimeKeys = {{"dt", true}, {"end", true}, {"allow_unstable"}};
 const std::vector<Key> kNeighbourKeys = {{"skin"}, {"sort_every"}};
@@ -147,6 +147,7 @@ class Resolver {
         else
           s_.plugin_search_paths.push_back(e.get<std::string>());
       }
+    if (auto b = c_.boolean(p, "override_builtin")) s_.plugin_override_builtin = *b;
   }
 
   void domain(const Obj &o) {
@@ -787,6 +788,7 @@ json resolved_json(const Scene &s) {
   j["schema_version"] = s.schema_version;
   j["description"] = s.description;
   j["plugins"] = {{"search_paths", s.plugin_search_paths}};
+  if (s.plugin_override_builtin) j["plugins"]["override_builtin"] = true;
   j["domain"] = region_json(s.domain);
   j["time"] = {{"dt", s.dt}, {"end", s.end}, {"allow_unstable", s.allow_unstable}};
   j["gravity"] = vec_json(s.gravity);
@@ -814,6 +816,8 @@ json resolved_json(const Scene &s) {
     models.push_back({{"path", m.path},
                       {"model", m.name + "@" + (m.model->desc->version ? m.model->desc->version : "")},
                       {"library", m.model->library_path}});
+    // code the user let a scene bring (--allow-scene-plugins)
+    if (!m.model->trusted) models.back()["from_scene_folder"] = true;
   };
   json contact = json::object();
   if (s.contact_normal) contact["normal"] = model_json(*s.contact_normal, false);

@@ -9,6 +9,16 @@
 #include <cmath>
 #include <cstdlib>
 
+#ifdef WB_TEST_CONSTRUCTOR_MARKER
+#include <cstdio>
+// Code that runs when the library is opened, before the host reads a byte of it: it
+// leaves the file that WBT_MARKER_FILE names, so a test can tell whether it ever was.
+__attribute__((constructor)) static void wbt_leave_marker() {
+  if (const char *p = std::getenv("WBT_MARKER_FILE"))
+    if (std::FILE *f = std::fopen(p, "w")) std::fclose(f);
+}
+#endif
+
 namespace {
 
 struct Dummy {

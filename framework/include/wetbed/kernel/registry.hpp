@@ -1,7 +1,12 @@
 // Plugin discovery and loading (host side of plugin_abi.h).
 //
-// Libraries are searched, in order, in the scene's plugins.search_paths, in
-// WETBED_PLUGIN_PATH (':'-separated), and in the build's (or install's) plugin folder.
+// A plugin is code that runs with the user's rights (dlopen runs its initialisers).
+// Trusted folders load without asking: WETBED_PLUGIN_PATH (':'-separated), then the
+// build's (or install's) plugin folder. The folders a scene or a checkpoint names
+// (plugins.search_paths) are not trusted: load_scene loads them only when the user
+// consented (--allow-scene-plugins: set_scene_plugins_allowed), after the trusted ones,
+// and a model there that a trusted library already defines is an error unless the scene
+// asks for the replacement (plugins.override_builtin).
 // Every file that fails to load is kept with its reason; `wetbed plugins` and every
 // "unknown model" error show them. Libraries are never unloaded: each model instance
 // holds a reference to its library and is destroyed before it.
@@ -37,6 +42,7 @@ struct LoadedModel {
   std::string library_path;
   std::string family;  // wb_plugin_desc::library
   std::shared_ptr<boost::dll::shared_library> library;
+  bool trusted = true;  // from a trusted folder (load_directories), not a scene's
 };
 
 // "contact.normal", "cohesion", "contact.tangential", "rolling", "drag", "analysis"
@@ -60,6 +66,18 @@ class PluginRegistry {
   // Loads one library file (used by tests and by load_directories).
   bool load_library(const std::string &path);
 
+  // The folders of a scene or checkpoint (untrusted: the caller has the user's consent).
+  // Their models are marked trusted = false. A model whose name a trusted library
+  // already defines replaces that definition when `replace`, else it is not loaded and
+  // recorded in conflicts() (and failures()).
+  void load_untrusted_directories(const std::vector<std::string> &dirs, bool replace);
+  const std::vector<LoadFailure> &conflicts() const { return conflicts_; }
+
+  // The user's consent, for this process, to load the plugin folders that scenes and
+  // checkpoints name (`--allow-scene-plugins`); off by default.
+  static void set_scene_plugins_allowed(bool allowed);
+  static bool scene_plugins_allowed();
+
   const LoadedModel *find(std::string_view name) const;
   std::vector<const LoadedModel *> models(std::optional<wb_stage> stage = {}) const;
   const std::vector<LoadFailure> &failures() const { return failures_; }
@@ -79,6 +97,10 @@ class PluginRegistry {
   std::vector<LoadFailure> failures_;
   std::vector<std::string> searched_;
   std::vector<std::string> loaded_paths_;
+  std::vector<LoadFailure> conflicts_;
+  // how load_library treats a name already defined: untrusted_ while loading a scene's
+  // folders, replace_ when those may replace a trusted definition
+  bool untrusted_ = false, replace_ = false;
 };
 
 // One live model: created from validated parameters, destroyed before its library.

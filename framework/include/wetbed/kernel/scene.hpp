@@ -148,6 +148,8 @@ struct Scene {
   int schema_version = 1;
   std::string description;
   std::vector<std::string> plugin_search_paths;
+  // plugins.override_builtin: a model of the scene's folders may replace a trusted one
+  bool plugin_override_builtin = false;
   Region domain;
   double dt = 0;
   double end = 0;
@@ -191,8 +193,9 @@ void apply_overrides(nlohmann::json &scene, const std::vector<std::string> &sets
 // plugins.search_paths (see load_scene). Throws InputError with every issue found.
 Scene resolve_scene(const nlohmann::json &scene, const PluginRegistry &registry);
 
-// read_json_file + apply_overrides + load plugins (search paths relative to the scene
-// file's folder, then the defaults) + resolve_scene.
+// read_json_file + apply_overrides + load plugins (the trusted folders, then the scene's
+// search paths, relative to the scene file's folder, with the user's consent: see
+// registry.hpp) + resolve_scene.
 Scene load_scene(const std::string &path, const std::vector<std::string> &sets, PluginRegistry &registry);
 
 // load_scene for a scene already read (and changed) in memory, as `wetbed study` builds
@@ -201,6 +204,17 @@ Scene load_scene(const std::string &path, const std::vector<std::string> &sets, 
 // before (by overrides), reported together with the scene's own.
 Scene load_scene_json(nlohmann::json &scene, const std::string &origin, PluginRegistry &registry,
                       std::vector<Issue> issues = {});
+
+// Loads the trusted plugin folders, then `dirs` (the absolute folders of a scene's
+// plugins.search_paths, in order; `where` names them in messages, e.g. "the scene" or
+// "the checkpoint's scene"). A folder that is not a trusted one needs
+// PluginRegistry::scene_plugins_allowed(): without it, an issue at
+// plugins.search_paths[i] and nothing loaded from there. A model of those folders that
+// a trusted library defines is an issue unless `override_builtin`. What was loaded
+// from untrusted folders is added to `warnings` (the run logs them).
+void load_plugin_folders(const std::vector<std::string> &dirs, bool override_builtin,
+                         const std::string &where, PluginRegistry &registry, std::vector<Issue> &issues,
+                         std::vector<Issue> &warnings);
 
 // Validates one model's parameters against its schema; issues get path prefix `path`.
 nlohmann::json validate_model_params(const wb_model_desc &desc, const nlohmann::json &given,
