@@ -4,6 +4,7 @@
 #include "app/cli.hpp"
 
 #include "app/eval.hpp"
+#include "app/preflight.hpp"
 #include "app/resume.hpp"
 #include "app/run.hpp"
 #include "app/study.hpp"
@@ -225,6 +226,7 @@ int cmd_check(const Args &a) {
   PluginRegistry reg;
   Scene s = load_scene(a.positional[0], a.sets, reg);
   for (const Issue &w : s.warnings) spdlog::warn("{}", w.str());
+  preflight(s);  // every start-up check of `run`
   if (a.print) {
     std::cout << s.resolved.dump(2) << "\n";
   } else {

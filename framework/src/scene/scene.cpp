@@ -182,10 +182,58 @@ bool apply_one(json &root, const std::vector<Step> &steps, const json &value, co
 
 }  // namespace
 
+std::size_t json_nesting_past(const std::string &text, std::size_t limit) {
+  std::size_t depth = 0;
+  bool in_string = false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (in_string) {
+      if (c == '\\')
+        ++k;  // the escaped character cannot end the string
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return k;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
+
 json read_json_file(const std::string &path) {
+  // A folder opens as a stream on Linux and fails only when read, with a message that
+  // does not name it; a FIFO or device would block or never end.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_directory(status)) throw InputError(path + ": is a folder, not a JSON file");
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw InputError(path + ": is not a regular file (a scene is a JSON file)");
+  if (!ec && std::filesystem::is_regular_file(status)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxJsonFileBytes)
+      throw InputError(path + ": " + std::to_string(size) + " bytes; a JSON input file may hold at most " +
+                       std::to_string(kMaxJsonFileBytes >> 20) + " MiB");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text;
+  try {
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::exception &e) {
+    throw InputError(path + ": cannot read: " + e.what());
+  }
+  if (in.bad()) throw InputError(path + ": cannot read: " + std::strerror(errno));
+  // nesting thousands deep is no scene, and every recursive walk over it (printing a
+  // value in an error, comparing, destroying) would overflow the stack
+  if (const auto at = json_nesting_past(text, kMaxJsonDepth); at != std::string::npos) {
+    const auto [line, column] = line_column(text, at + 1);
+    throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                     ": arrays and objects nested deeper than " + std::to_string(kMaxJsonDepth) +
+                     " levels; a scene needs a handful");
+  }
   // JSON lets an object repeat a key and nlohmann keeps the last value silently; a
   // repeated "dt" is almost always an editing slip, so it is an error here.
   std::vector<std::set<std::string>> open_objects;
@@ -257,6 +305,12 @@ void apply_overrides(json &scene, const std::vector<std::string> &sets, std::vec
     }
     // JSON when it parses (numbers, true, [1,2], {"k":1}), else the text as a string.
     json value;
+    if (json_nesting_past(text, kMaxJsonDepth) != std::string::npos) {
+      issues.push_back({path, "",
+                        "--set: the value nests arrays and objects deeper than " +
+                            std::to_string(kMaxJsonDepth) + " levels"});
+      continue;
+    }
     try {
       value = json::parse(text);
     } catch (const json::parse_error &) {

@@ -28,9 +28,42 @@ std::optional<std::size_t> parse_index(std::string_view digits) {
   return i;
 }
 
+namespace {
+// Appends v's JSON text to `out` until `out` is past `max` characters: a value of a
+// million elements (or nested thousands deep) is never printed whole, only its start.
+void dump_prefix(const json &v, std::string &out, std::size_t max) {
+  if (out.size() > max) return;
+  if (v.is_array()) {
+    out += '[';
+    bool first = true;
+    for (const json &e : v) {
+      if (out.size() > max) return;
+      if (!first) out += ',';
+      first = false;
+      dump_prefix(e, out, max);
+    }
+    out += ']';
+  } else if (v.is_object()) {
+    out += '{';
+    bool first = true;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      if (out.size() > max) return;
+      if (!first) out += ',';
+      first = false;
+      out += json(it.key()).dump(-1, ' ', false, json::error_handler_t::replace) + ':';
+      dump_prefix(it.value(), out, max);
+    }
+    out += '}';
+  } else {
+    out += v.dump(-1, ' ', false, json::error_handler_t::replace);
+  }
+}
+}  // namespace
+
 std::string value_text(const json &v) {
   constexpr std::size_t kMax = 120;
-  std::string s = v.dump();
+  std::string s;
+  dump_prefix(v, s, kMax);
   if (s.size() > kMax) s = s.substr(0, kMax - 3) + "...";
   return s;
 }

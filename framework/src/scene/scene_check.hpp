@@ -113,4 +113,12 @@ double fluid_cfl(const FluidScene &f, double dt);
 // (README "Start-up time-step check").
 constexpr double kMaxGasCfl = 5.0;
 
+// The memory estimate (scene_memory.cpp). MemAvailable of /proc/meminfo in bytes, or -1
+// when unknown; the particles a scene inserts at most (a lattice fill: its sites).
+double available_memory_bytes();
+double particles_upper_count(const Scene &s);
+// An issue when particles and gas grid need more than `available` bytes (<= 0: unknown,
+// nothing checked), with the estimate and the counts it is made of.
+void check_memory(const Scene &s, std::vector<Issue> &issues, double available);
+
 }  // namespace wetbed::detail

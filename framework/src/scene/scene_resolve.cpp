@@ -105,6 +105,9 @@ std::array<double, 3> lattice_sites(const Region &r, double d, double spacing, d
   return n;
 }
 
+// The most steps a scene may ask for (time.end / time.dt).
+constexpr double kMaxSteps = 1e12;
+
 class Resolver {
  public:
   Resolver(const PluginRegistry &registry, std::vector<Issue> &issues)
@@ -164,8 +167,20 @@ class Resolver {
     if (dt) s_.dt = *dt;
     if (end) s_.end = *end;
     if (auto a = c_.boolean(t, "allow_unstable")) s_.allow_unstable = *a;
+    // a subnormal step loses precision in every product with it, and a step count past
+    // kMaxSteps is no run (it would not end, and steps counted in 64 bits overflow)
+    if (dt && *dt < std::numeric_limits<double>::min()) {
+      c_.error(t.at("dt"), t.get("dt"),
+               "must be at least " + num_text(std::numeric_limits<double>::min()) +
+                   " s (the smallest normal double)");
+      return;
+    }
     if (dt && end && *end < *dt)
       c_.error(t.at("end"), t.get("end"), "must be >= time.dt (" + num_text(*dt) + " s)");
+    else if (dt && end && !(*end / *dt <= kMaxSteps))
+      c_.error(t.at("end"), t.get("end"),
+               "time.end / time.dt = " + num_text(*end / *dt) + " steps; at most " + num_text(kMaxSteps) +
+                   " steps: lower time.end or raise time.dt (" + num_text(*dt) + " s)");
   }
 
   void neighbour(const Obj &o) {
@@ -871,6 +886,8 @@ Scene resolve_with(const json &scene, const PluginRegistry &registry, std::vecto
   Resolver r(registry, issues);
   Scene s = r.run(scene);
   detail::check_wet_scene(scene, s, issues);  // plausibility: errors to issues, warnings to s
+  // before anything is allocated for it (insertion, lists, grid)
+  if (issues.empty()) detail::check_memory(s, issues, detail::available_memory_bytes());
   if (!issues.empty()) throw InputError(std::move(issues));
   s.resolved = resolved_json(s);
   return s;

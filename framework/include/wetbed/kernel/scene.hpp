@@ -181,7 +181,15 @@ struct Scene {
 };
 
 // Reads a JSON file; malformed JSON raises InputError with "file:line:column: reason".
+// A folder or other non-regular file, a file over kMaxJsonFileBytes and arrays/objects
+// nested deeper than kMaxJsonDepth are refused before parsing, naming the file.
+inline constexpr std::size_t kMaxJsonDepth = 256;
+inline constexpr std::uintmax_t kMaxJsonFileBytes = std::uintmax_t(1) << 30;  // 1 GiB
 nlohmann::json read_json_file(const std::string &path);
+
+// The byte offset of the first '[' or '{' (outside strings) that opens level limit + 1,
+// or npos when `text` nests no deeper than `limit`.
+std::size_t json_nesting_past(const std::string &text, std::size_t limit);
 
 // Applies "--set a.b.c=VALUE" overrides. VALUE is parsed as JSON when it parses
 // (numbers, true, [1,2], {"k":1}), else taken as a string. Array elements are
