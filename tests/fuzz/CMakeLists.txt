@@ -54,3 +54,23 @@ wetbed_fuzz_target(scene fuzz_scene.cpp ${corpus}/scene "")
 foreach(fam ${WETBED_FUZZ_FAMILIES})
   wetbed_fuzz_target(params_${fam} fuzz_params.cpp ${corpus}/params_${fam} ${fam})
 endforeach()
+
+# The checkpoint reader (fuzz_checkpoint.cpp), from the valid checkpoints of
+# tests/data/fuzz_checkpoint/corpus (make_corpus.sh writes them): the replay and, in
+# every build, the self-contained mutation fuzzer mutate_main.cpp, a short fixed run in
+# the default suite and a long one behind the label "long".
+set(ckpt_corpus ${PROJECT_SOURCE_DIR}/tests/data/fuzz_checkpoint/corpus)
+wetbed_fuzz_target(checkpoint fuzz_checkpoint.cpp ${ckpt_corpus} "")
+foreach(t replay_checkpoint fuzz_checkpoint)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE spdlog::spdlog)  # the target silences the log
+  endif()
+endforeach()
+add_executable(mutate_checkpoint fuzz_checkpoint.cpp mutate_main.cpp)
+target_link_libraries(mutate_checkpoint PRIVATE wetbed wetbed_warnings spdlog::spdlog)
+add_dependencies(mutate_checkpoint wetbed_plugins)
+add_test(NAME fuzz_mutate.checkpoint COMMAND mutate_checkpoint ${ckpt_corpus} 400 1)
+set_tests_properties(fuzz_mutate.checkpoint PROPERTIES LABELS unit TIMEOUT 300)
+set(WETBED_FUZZ_CHECKPOINT_LONG 50000 CACHE STRING "Mutated checkpoints of the long fuzz_mutate run")
+add_test(NAME fuzz_mutate.checkpoint_long COMMAND mutate_checkpoint ${ckpt_corpus} ${WETBED_FUZZ_CHECKPOINT_LONG} 2)
+set_tests_properties(fuzz_mutate.checkpoint_long PROPERTIES LABELS long TIMEOUT 7200)

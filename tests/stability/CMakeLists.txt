@@ -11,5 +11,6 @@ add_dependencies(test_failure_exits wbt_nan_after)
 wetbed_add_test(test_hard_contacts SOURCES test_hard_contacts.cpp LABELS stability)
 
 wetbed_add_test(test_checkpoint SOURCES test_checkpoint.cpp LABELS stability)
+wetbed_add_test(test_checkpoint_contents SOURCES test_checkpoint_contents.cpp LABELS stability)
 wetbed_add_test(test_coupling_hard SOURCES test_coupling_hard.cpp LABELS stability)
 wetbed_add_test(test_time_step_limits SOURCES test_time_step_limits.cpp LABELS stability)

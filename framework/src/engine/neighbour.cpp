@@ -345,23 +345,65 @@ void NeighbourList::save_state(ckpt::Writer &w) const {
   w.pod<std::uint64_t>(builds_);
 }
 
-void NeighbourList::load_state(ckpt::Reader &r) {
+void NeighbourList::load_state(ckpt::Reader &r, std::size_t particles, std::size_t walls) {
   const auto hp = r.pod<std::uint64_t>(), hw = r.pod<std::uint64_t>();
   if (hp != hs_pp_ || hw != hs_pw_)
     r.fail("pair history has " + std::to_string(hp) + "/" + std::to_string(hw) +
            " slots per pair, the models of this run use " + std::to_string(hs_pp_) + "/" +
            std::to_string(hs_pw_));
-  for (PairRows *p : {&pp_, &pw_}) {
-    p->row = r.vec<std::uint32_t>();
-    p->col = r.vec<std::uint32_t>();
-    p->hist = r.vec<double>();
-    p->m_eff = r.vec<double>();
-    p->r_eff = r.vec<double>();
+  PairRows rows[2];
+  for (int k = 0; k < 2; ++k) {
+    PairRows &p = rows[k];
+    const char *list = k == 0 ? "particle pairs" : "wall pairs";
+    const std::size_t stride = k == 0 ? hs_pp_ : hs_pw_, partners = k == 0 ? particles : walls;
+    auto bad = [&](const std::string &why) { r.fail(std::string(list) + ": " + why); };
+    p.row = r.vec<std::uint32_t>();
+    p.col = r.vec<std::uint32_t>();
+    p.hist = r.vec<double>();
+    p.m_eff = r.vec<double>();
+    p.r_eff = r.vec<double>();
+    // rows for every particle (a checkpoint follows the first build), each row's partners
+    // in increasing order, each a particle (not itself) or a wall of this scene
+    if (p.row.size() != particles + 1)
+      bad("row has " + std::to_string(p.row.size()) + " entries for " + std::to_string(particles) +
+          " particles");
+    if (p.row[0] != 0 || p.row.back() != p.col.size())
+      bad("row does not span col (" + std::to_string(p.col.size()) + " partners)");
+    for (std::size_t a = 0; a < particles; ++a) {
+      if (p.row[a + 1] < p.row[a]) bad("row decreases at particle " + std::to_string(a));
+      for (std::uint32_t q = p.row[a]; q < p.row[a + 1]; ++q) {
+        if (p.col[q] >= partners || (k == 0 && p.col[q] == a))
+          bad("partner " + std::to_string(p.col[q]) + " of particle " + std::to_string(a) +
+              " is out of range (" + std::to_string(partners) + (k == 0 ? " particles)" : " walls)"));
+        if (q > p.row[a] && p.col[q] <= p.col[q - 1])
+          bad("partners of particle " + std::to_string(a) + " are not in increasing order");
+      }
+    }
+    if (p.hist.size() != p.col.size() * stride)
+      bad("hist has " + std::to_string(p.hist.size()) + " values, " + std::to_string(p.col.size()) +
+          " pairs x " + std::to_string(stride) + " slots need " + std::to_string(p.col.size() * stride));
+    if (k == 0 && (p.m_eff.size() != p.col.size() || p.r_eff.size() != p.col.size()))
+      bad("m_eff or r_eff does not have one value per pair");
+    if (k == 1 && !(p.m_eff.empty() || p.m_eff.size() == p.col.size()))
+      bad("m_eff does not have one value per pair");
+    if (k == 1 && !(p.r_eff.empty() || p.r_eff.size() == p.col.size()))
+      bad("r_eff does not have one value per pair");
+    for (const std::vector<double> *v : {&p.m_eff, &p.r_eff})
+      for (double x : *v)
+        if (!(std::isfinite(x) && x > 0)) bad("m_eff or r_eff holds " + std::to_string(x));
   }
-  x0_ = r.vec<double>();
-  y0_ = r.vec<double>();
-  z0_ = r.vec<double>();
+  std::vector<double> x0 = r.vec<double>(), y0 = r.vec<double>(), z0 = r.vec<double>();
+  if (x0.size() != particles || y0.size() != particles || z0.size() != particles)
+    r.fail("the reference positions do not match the particles");
+  for (const auto *v : {&x0, &y0, &z0})
+    for (double x : *v)
+      if (!std::isfinite(x)) r.fail("a reference position is not finite");
   builds_ = r.pod<std::uint64_t>();
+  pp_ = std::move(rows[0]);
+  pw_ = std::move(rows[1]);
+  x0_ = std::move(x0);
+  y0_ = std::move(y0);
+  z0_ = std::move(z0);
 }
 
 }  // namespace wetbed

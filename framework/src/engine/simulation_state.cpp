@@ -20,6 +20,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace wetbed {
@@ -57,6 +58,44 @@ void load_model(const ckpt::Sections &s, const std::string &key, const ModelInst
 }
 
 }  // namespace
+
+void Simulation::validate_particles(const ckpt::Reader &r, const ParticleStore &q) const {
+  const std::size_t n = q.size();
+  auto fail_at = [&](const char *column, std::size_t i, const std::string &why) {
+    r.fail("column '" + std::string(column) + "' of particle " + std::to_string(i) + " " + why);
+  };
+  // positions and velocities finite, and no farther from the domain than the neighbour
+  // grid can bin (a cell index past an int); sizes and masses positive
+  double span = 0;
+  for (int d = 0; d < 3; ++d) span = std::max(span, scene_.domain.hi[d] - scene_.domain.lo[d]);
+  const double far = 1e5 * span;
+  const std::vector<double> *pos[3] = {&q.x, &q.y, &q.z};
+  for (int d = 0; d < 3; ++d)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v = (*pos[d])[i];
+      if (!(std::isfinite(v) && v > scene_.domain.lo[d] - far && v < scene_.domain.hi[d] + far))
+        fail_at(d == 0 ? "x" : d == 1 ? "y" : "z", i, "is " + std::to_string(v) + ", not near the domain");
+    }
+  ParticleStore &m = const_cast<ParticleStore &>(q);  // double_columns() is not const
+  for (const auto &[name, v] : m.double_columns())
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite((*v)[i])) fail_at(name, i, "is not finite");
+  for (const auto *c : {&q.radius, &q.mass, &q.inv_mass, &q.inertia, &q.inv_inertia})
+    for (std::size_t i = 0; i < n; ++i)
+      if (!((*c)[i] > 0)) fail_at(c == &q.radius ? "radius" : "mass or inertia", i, "is not positive");
+  if (q.has_liquid)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(q.liquid[i] >= 0)) fail_at("liquid", i, "is negative");
+  const auto nsets = static_cast<std::int32_t>(scene_.particles.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (q.set[i] < 0 || q.set[i] >= nsets)
+      fail_at("set", i,
+              "is " + std::to_string(q.set[i]) + "; the scene has " + std::to_string(nsets) + " sets");
+  // ids are unique: the pair list keeps a pair once, by id order
+  std::vector<std::uint64_t> ids = q.id;
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) r.fail("two particles have the same id");
+}
 
 ckpt::Sections Simulation::save_state(const nlohmann::json &outputs) {
   ckpt::Sections s;
@@ -133,28 +172,43 @@ ckpt::Sections Simulation::save_state(const nlohmann::json &outputs) {
 }
 
 void Simulation::load_state(const ckpt::Sections &s) {
+  // what this scene inserted at start-up, as the checkpointed run did: no more
+  // particles than that can be in its checkpoint
+  const std::size_t inserted = p_.size();
   {
     ckpt::Reader r(s.at("particles"), "particles");
-    const auto n = static_cast<std::size_t>(r.pod<std::uint64_t>());
+    const std::uint64_t n64 = r.pod<std::uint64_t>();
     const auto ncols = r.pod<std::uint32_t>();
     auto cols = p_.double_columns();
     if (ncols != cols.size())
       r.fail(std::to_string(ncols) + " particle columns, this build has " + std::to_string(cols.size()));
-    p_.resize(n);
-    for (const auto &[name, v] : cols) {
+    // every column holds n doubles: a count the section cannot hold is refused before
+    // anything is sized by it
+    if (n64 > s.at("particles").size() / (sizeof(double) * cols.size()))
+      r.fail("count " + std::to_string(n64) + " is more particles than the section holds");
+    const auto n = static_cast<std::size_t>(n64);
+    if (n > inserted)
+      r.fail("count " + std::to_string(n) + " is more particles than the scene inserts (" +
+             std::to_string(inserted) + ")");
+    ParticleStore q = p_;  // read into a copy: nothing of a refused checkpoint is kept
+    q.resize(n);
+    auto qcols = q.double_columns();
+    for (const auto &[name, v] : qcols) {
       const std::string got = r.str();
       if (got != name) r.fail("column '" + got + "' where '" + name + "' was expected");
       *v = r.vec<double>();
       if (v->size() != n) r.fail("column '" + got + "' has the wrong length");
     }
-    p_.id = r.vec<std::uint64_t>();
-    p_.set = r.vec<std::int32_t>();
-    if (p_.id.size() != n || p_.set.size() != n) r.fail("id or set column has the wrong length");
+    q.id = r.vec<std::uint64_t>();
+    q.set = r.vec<std::int32_t>();
+    if (q.id.size() != n || q.set.size() != n) r.fail("id or set column has the wrong length");
     r.expect_done();
+    validate_particles(r, q);
+    p_ = std::move(q);
   }
   {
     ckpt::Reader r(s.at("neighbours"), "neighbours");
-    nl_.load_state(r);
+    nl_.load_state(r, p_.size(), walls_.size());
     r.expect_done();
   }
   {
@@ -164,11 +218,35 @@ void Simulation::load_state(const ckpt::Sections &s) {
                       &particle_steps_, &next_checkpoint_})
       *v = r.pod<double>();
     n_initial_ = static_cast<std::size_t>(r.pod<std::uint64_t>());
+    // the clock and the counters: the step the time says, none past the scene's end
+    const auto nsteps = static_cast<std::uint64_t>(std::llround(scene_.end / dt_));
+    if (step_ > nsteps)
+      r.fail("step " + std::to_string(step_) + " is past the scene's last step " + std::to_string(nsteps));
+    if (!(std::isfinite(time_) && std::fabs(time_ - static_cast<double>(step_) * dt_) <= 0.5 * dt_))
+      r.fail("time " + std::to_string(time_) + " s is not step " + std::to_string(step_) + " x dt");
+    if (eval_step_ > step_ + 1 || last_sort_ > step_) r.fail("eval_step or last_sort is past the step");
+    // (n_initial is set when run() starts: 0 in the state of a simulation never run)
+    if (n_initial_ == 0
+            ? removed_ != 0
+            : n_initial_ < p_.size() || n_initial_ > inserted || removed_ != n_initial_ - p_.size())
+      r.fail("initial/removed particle counts (" + std::to_string(n_initial_) + ", " +
+             std::to_string(removed_) + ") do not add up to the " + std::to_string(p_.size()) + " particles");
+    for (const double v : {work_external_, elastic_energy_, max_disp2_, wall_seconds_, particle_steps_})
+      if (!std::isfinite(v)) r.fail("an accumulator is not finite");
+    if (!(max_disp2_ >= 0 && wall_seconds_ >= 0 && particle_steps_ >= 0))
+      r.fail("a displacement, wall time or particle-step count is negative");
+    if (std::isnan(next_checkpoint_)) r.fail("next_checkpoint is not a number");
     const int saved_ranges = r.pod<std::int32_t>();
     auto ranges = r.vec<std::size_t>();
     row_active_ = r.vec<std::uint32_t>();
     if (row_active_.size() != p_.size()) r.fail("pair counts per row do not match the particles");
+    if (saved_ranges < 1) r.fail("thread range count " + std::to_string(saved_ranges) + " is not positive");
     if (saved_ranges == nranges_) {
+      // contiguous, increasing, from the first particle to the last
+      if (ranges.size() != static_cast<std::size_t>(nranges_) + 1 || ranges.front() != 0)
+        r.fail("thread ranges do not cover the particles");
+      for (std::size_t k = 1; k < ranges.size(); ++k)
+        if (ranges[k] < ranges[k - 1]) r.fail("thread ranges are not in increasing order");
       ranges_ = std::move(ranges);
     } else {
       // another thread count: the forces are summed in another order from here on
@@ -187,6 +265,7 @@ void Simulation::load_state(const ckpt::Sections &s) {
       const std::string name = r.str();
       if (name != a.name) r.fail("analysis stage '" + name + "' where '" + a.name + "' was expected");
       a.next = r.pod<double>();
+      if (std::isnan(a.next)) r.fail("analysis stage '" + name + "': next sample time is not a number");
       a.observables = r.str();
     }
     const auto nt = r.pod<std::uint64_t>();
@@ -215,6 +294,9 @@ void Simulation::load_state(const ckpt::Sections &s) {
     bridges_formed_ = r.pod<std::uint64_t>();
     bridges_ruptured_ = r.pod<std::uint64_t>();
     r.expect_done();
+    if (!(std::isfinite(liquid_initial_) && std::isfinite(liquid_removed_) && liquid_initial_ >= 0 &&
+          liquid_removed_ >= 0))
+      r.fail("the initial or removed liquid volume is negative or not finite");
   }
   if (coupling_) {
     coupling_->load_state(s.at("fluid"), p_.size());

@@ -14,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -219,6 +220,51 @@ Loaded load_newest(const std::string &out_dir) {
   throw CheckpointError(m);
 }
 
+void validate_meta(const nlohmann::json &meta) {
+  using nlohmann::json;
+  auto fail = [](const std::string &field, const std::string &why) {
+    throw CheckpointError("checkpoint section 'meta': " + field + " " + why);
+  };
+  if (!meta.is_object()) fail("(the section)", "is not a JSON object");
+  auto need = [&](const char *key) -> const json & {
+    const auto it = meta.find(key);
+    if (it == meta.end()) fail(key, "is missing");
+    return *it;
+  };
+  auto count = [&](const json &v, const std::string &field) {
+    if (!v.is_number_unsigned()) fail(field, "must be a non-negative integer (got " + v.dump() + ")");
+    return v.get<std::uint64_t>();
+  };
+  (void)count(need("step"), "step");
+  (void)count(need("particles"), "particles");
+  const json &time = need("time");
+  if (!time.is_number() || !std::isfinite(time.get<double>()) || time.get<double>() < 0)
+    fail("time", "must be a finite time >= 0 (got " + time.dump() + ")");
+  const json &threads = need("threads");
+  if (!threads.is_number_integer() || threads.get<std::int64_t>() < 1 ||
+      threads.get<std::int64_t>() > kMaxCheckpointThreads)
+    fail("threads", "must be an integer in [1, " + std::to_string(kMaxCheckpointThreads) + "] (got " +
+                        threads.dump() + ")");
+  if (!need("scene").is_object()) fail("scene", "must be a JSON object");
+  const json &models = need("models");
+  if (!models.is_array()) fail("models", "must be an array");
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    const json &m = models[k];
+    if (!m.is_object() || !m.contains("path") || !m["path"].is_string() || !m.contains("model") ||
+        !m["model"].is_string())
+      fail("models[" + std::to_string(k) + "]", "must be an object with strings \"path\" and \"model\"");
+  }
+  const json &outputs = need("outputs");
+  if (!outputs.is_object()) fail("outputs", "must be an object {FILE: LENGTH}");
+  for (const auto &[name, length] : outputs.items()) {
+    // a file of the run folder itself: no folder part, no way out of it
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+        name.find('\0') != std::string::npos)
+      fail("outputs", "names '" + name + "', which is not a file name in the run folder");
+    (void)count(length, "outputs." + name);
+  }
+}
+
 Scene resume_scene(const Sections &s, PluginRegistry &registry, bool allow_changed_diagnostics) {
   using nlohmann::json;
   json meta;
@@ -227,6 +273,7 @@ Scene resume_scene(const Sections &s, PluginRegistry &registry, bool allow_chang
   } catch (const json::exception &e) {
     throw CheckpointError(std::string("checkpoint section 'meta' is not JSON: ") + e.what());
   }
+  validate_meta(meta);
   json scene = meta.at("scene");
   const json saved_models = meta.at("models");
   scene.erase("models");

@@ -26,6 +26,8 @@
 // load_state; a missing section is an error on resume.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -157,6 +159,15 @@ struct Loaded {
 // The newest valid checkpoint below `out_dir` (CheckpointError when there is none; the
 // message lists every file tried and why it failed).
 Loaded load_newest(const std::string &out_dir);
+
+// The most threads a checkpoint may ask a resumed run for.
+constexpr std::int64_t kMaxCheckpointThreads = 4096;
+
+// Checks section "meta" before anything of it is used: step, particles and each output
+// length non-negative integers, time finite, threads in [1, kMaxCheckpointThreads], the
+// scene an object, models {path, model} strings, output names plain file names.
+// Throws CheckpointError naming the field.
+void validate_meta(const nlohmann::json &meta);
 
 // The checkpoint's scene (its "meta" section), resolved again with the plugins found now
 // in its search paths. Every model must be the one the checkpoint was written with

@@ -83,9 +83,10 @@ class NeighbourList {
 
   // Checkpoints: both pair lists (every history slot, pair constants), the reference
   // positions of the last build and the build count. load_state expects a list
-  // configured with the same history strides.
+  // configured with the same history strides, and checks every size and index against
+  // `particles` and `walls` (CheckpointError naming the field) before any is used.
   void save_state(ckpt::Writer &w) const;
-  void load_state(ckpt::Reader &r);
+  void load_state(ckpt::Reader &r, std::size_t particles, std::size_t walls);
 
   // Splits rows [0, n) into `parts` contiguous ranges of about equal cost (for static,
   // deterministic thread partitions): candidate pairs, walls and, when given (one count

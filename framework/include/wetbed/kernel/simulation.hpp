@@ -112,6 +112,8 @@ class Simulation {
   void collect_view_pairs();
   void apply_body_forces();
   void check_finite();
+  // load_state's checks of a checkpoint's particle columns (`r` names the section)
+  void validate_particles(const ckpt::Reader &r, const ParticleStore &q) const;
   void check_batch_finite(const ThreadScratch &S, std::size_t k, const PairStage &st, bool walls) const;
   void diagnose_non_finite();
   // the pair pass (pair_pass.hpp/.cpp); kStride: the pair-history stride as a constant
