@@ -96,9 +96,9 @@ class GridVtk {
   void load_state(const std::string &data) {
     StateIn s(data, "grid_vtk/1");
     samples_ = s.u64(), last_step_ = s.u64();
-    snaps_.resize(static_cast<size_t>(s.u64()));
+    snaps_.resize(s.count(16, "snapshots"));  // each a file name (its length) and a time
     for (Snap &sn : snaps_) sn.file = s.text(), sn.time = s.f64();
-    const size_t nc = static_cast<size_t>(s.u64());  // the grid's size, from the scene
+    const size_t nc = s.count(8, "cells");  // the grid's size, from the scene
     resize(nc);
     for (double &x : sum_eps_) x = s.f64();
     s.vec(sum_p_, nc, "pressure sums"), s.vec(sum_count_, nc, "count sums"),

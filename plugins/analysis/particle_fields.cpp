@@ -126,6 +126,14 @@ std::string StateIn::text() {
   return out;
 }
 
+size_t StateIn::count(size_t bytes_each, const char *what) {
+  const uint64_t n = u64();
+  if (n > (s_.size() - pos_) / bytes_each)
+    throw wb::sdk::Failure(tag_ + ": checkpoint state claims " + std::to_string(n) + " " + what +
+                           ", more than its " + std::to_string(s_.size() - pos_) + " bytes left hold");
+  return static_cast<size_t>(n);
+}
+
 void StateIn::check_length(uint64_t len, size_t expect, const char *what) const {
   if (len != expect)
     throw wb::sdk::Failure(tag_ + ": checkpoint holds " + std::to_string(len) + " " + what +

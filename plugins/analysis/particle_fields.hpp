@@ -127,6 +127,9 @@ class StateIn {
     raw(&v, sizeof v);
     return v;
   }
+  // a length read from the state, refused (before anything is sized by it) when the
+  // bytes left cannot hold that many items of at least `bytes_each` bytes
+  size_t count(size_t bytes_each, const char *what);
   // a vector whose length must be `expect` (the instance's own size, from its parameters)
   void vec(std::vector<double> &v, size_t expect, const char *what);
   void vec(std::vector<uint64_t> &v, size_t expect, const char *what);

@@ -89,7 +89,7 @@ class PressureDrop {
   void load_state(const std::string &data) {
     StateIn s(data, "pressure_drop/1");
     called_ = s.u64() != 0, last_step_ = s.u64(), z_used_[0] = s.f64(), z_used_[1] = s.f64();
-    const size_t n = static_cast<size_t>(s.u64());  // the record grows: its own length
+    const size_t n = s.count(16, "samples");  // the record grows: its own length (t and dp)
     t_.resize(n), dp_.resize(n);
     for (double &x : t_) x = s.f64();
     s.vec(dp_, n, "pressure-drop samples");

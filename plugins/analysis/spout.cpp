@@ -93,7 +93,7 @@ class Spout {
     StateIn s(data, "spout/1");
     called_ = s.u64() != 0, last_step_ = s.u64(), samples_ = s.f64(), z0_ = s.f64(), dz_ = s.f64();
     for (double &x : sums_) x = s.f64();
-    const size_t nz = static_cast<size_t>(s.u64());  // the grid's layers, from the scene
+    const size_t nz = s.count(8, "layers");  // the grid's layers, from the scene
     sum_eps_.resize(nz);
     for (double &x : sum_eps_) x = s.f64();
     s.vec(sum_uz_, nz, "axis velocity sums"), s.vec(sum_width_, nz, "width sums");

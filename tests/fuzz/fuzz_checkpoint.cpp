@@ -3,9 +3,10 @@
 // simulation built from it, load_state, and a few steps. Input: a checkpoint file's bytes;
 // the CRC is set right before decoding (a file edited on purpose carries a valid one, and
 // a mutation must get past it to reach the contents). Everything may be refused — as a
-// CheckpointError, an InputError, or a run that turns non-finite (the documented outcomes
-// of a bad checkpoint) — and nothing else may happen: no other exception, no crash, no
-// allocation beyond what the file's own sizes justify, no undefined behaviour.
+// CheckpointError, an InputError, a run that turns non-finite, a model or the gas solver
+// reporting an error (the documented outcomes of a bad checkpoint, exits 2 to 4) — and nothing else may
+// happen: no other exception, no crash, no allocation beyond what the file's own sizes justify, no undefined
+// behaviour.
 #include <wetbed/kernel/checkpoint.hpp>
 #include <wetbed/kernel/errors.hpp>
 #include <wetbed/kernel/registry.hpp>
@@ -68,6 +69,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     outcome("non-finite", e.what());
   } catch (const wetbed::PluginError &e) {  // a model refusing what it was handed
     outcome("plugin", e.what());
+  } catch (const wetbed::SolverError &e) {  // a finite gas state the solver cannot solve
+    outcome("solver", e.what());
   }
   return 0;
 }

@@ -12,6 +12,8 @@
 #include <wetbed/kernel/checkpoint.hpp>
 #include <wetbed/kernel/coupling.hpp>
 
+#include <cmath>
+
 namespace wetbed::coupling {
 
 void Exchange::save_state(ckpt::Writer &w) const {
@@ -29,10 +31,14 @@ void Exchange::load_state(ckpt::Reader &r, std::size_t particles) {
     // empty before the first gas step, one value per particle after it
     if (!v->empty() && v->size() != particles)
       r.fail("a per-particle coupling array does not match the particles");
+    for (double x : *v)
+      if (!std::isfinite(x)) r.fail("a per-particle coupling array holds a non-finite value");
   }
   for (auto *v : {&solid_, &eps_c_, &k_, &sx_, &sy_, &sz_}) {
     *v = r.vec<double>();
     if (v->size() != g_.cells()) r.fail("a coupling cell field does not match the gas grid");
+    for (double x : *v)
+      if (!std::isfinite(x)) r.fail("a coupling cell field holds a non-finite value");
   }
   guards_ = r.pod<GuardCounts>();
 }

@@ -441,6 +441,14 @@ struct Reader {
       throw InputError(std::string("gas: checkpoint field ") + what + " has " + std::to_string(n) +
                        " values, this grid needs " + std::to_string(v.size()));
     get(v.data(), v.size() * sizeof(double));
+    finite(v.data(), v.size(), what);
+  }
+  // an edited checkpoint (its CRC valid) is refused here, not by the solver later
+  static void finite(const double *v, std::size_t n, const char *what) {
+    for (std::size_t k = 0; k < n; ++k)
+      if (!std::isfinite(v[k]))
+        throw InputError(std::string("gas: checkpoint field ") + what + " holds a non-finite value at " +
+                         std::to_string(k));
   }
 };
 }  // namespace
@@ -506,6 +514,7 @@ void GasSolver::load_state(const std::string &bytes) {
                      " values, this grid needs " + std::to_string(m.pm.m.nonZeros()));
   std::vector<double> chol_values(n_chol);
   r.get(chol_values.data(), n_chol * sizeof(double));
+  Reader::finite(chol_values.data(), chol_values.size(), "preconditioner source matrix");
   if (r.at != bytes.size()) throw InputError("gas: checkpoint state has trailing bytes");
   m.u = std::move(t.u);
   m.p = std::move(t.p);
