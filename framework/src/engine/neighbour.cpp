@@ -388,6 +388,8 @@ void NeighbourList::load_state(ckpt::Reader &r, std::size_t particles, std::size
       bad("m_eff does not have one value per pair");
     if (k == 1 && !(p.r_eff.empty() || p.r_eff.size() == p.col.size()))
       bad("r_eff does not have one value per pair");
+    for (double x : p.hist)  // no model keeps a non-finite value in its history slots
+      if (!std::isfinite(x)) bad("hist holds a non-finite value");
     for (const std::vector<double> *v : {&p.m_eff, &p.r_eff})
       for (double x : *v)
         if (!(std::isfinite(x) && x > 0)) bad("m_eff or r_eff holds " + std::to_string(x));

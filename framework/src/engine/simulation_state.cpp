@@ -83,6 +83,8 @@ void Simulation::validate_particles(const ckpt::Reader &r, const ParticleStore &
   for (const auto *c : {&q.radius, &q.mass, &q.inv_mass, &q.inertia, &q.inv_inertia})
     for (std::size_t i = 0; i < n; ++i)
       if (!((*c)[i] > 0)) fail_at(c == &q.radius ? "radius" : "mass or inertia", i, "is not positive");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(q.radius[i] <= span)) fail_at("radius", i, "is larger than the domain");
   if (q.has_liquid)
     for (std::size_t i = 0; i < n; ++i)
       if (!(q.liquid[i] >= 0)) fail_at("liquid", i, "is negative");
