@@ -6,6 +6,7 @@
 #include <wetbed/kernel/errors.hpp>
 #include <wetbed/kernel/scene.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -181,10 +182,58 @@ bool apply_one(json &root, const std::vector<Step> &steps, const json &value, co
 
 }  // namespace
 
+std::size_t json_nesting_past(const std::string &text, std::size_t limit) {
+  std::size_t depth = 0;
+  bool in_string = false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (in_string) {
+      if (c == '\\')
+        ++k;  // the escaped character cannot end the string
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return k;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
+
 json read_json_file(const std::string &path) {
+  // A folder opens as a stream on Linux and fails only when read, with a message that
+  // does not name it; a FIFO or device would block or never end.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_directory(status)) throw InputError(path + ": is a folder, not a JSON file");
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw InputError(path + ": is not a regular file (a scene is a JSON file)");
+  if (!ec && std::filesystem::is_regular_file(status)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxJsonFileBytes)
+      throw InputError(path + ": " + std::to_string(size) + " bytes; a JSON input file may hold at most " +
+                       std::to_string(kMaxJsonFileBytes >> 20) + " MiB");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text;
+  try {
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::exception &e) {
+    throw InputError(path + ": cannot read: " + e.what());
+  }
+  if (in.bad()) throw InputError(path + ": cannot read: " + std::strerror(errno));
+  // nesting thousands deep is no scene, and every recursive walk over it (printing a
+  // value in an error, comparing, destroying) would overflow the stack
+  if (const auto at = json_nesting_past(text, kMaxJsonDepth); at != std::string::npos) {
+    const auto [line, column] = line_column(text, at + 1);
+    throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                     ": arrays and objects nested deeper than " + std::to_string(kMaxJsonDepth) +
+                     " levels; a scene needs a handful");
+  }
   // JSON lets an object repeat a key and nlohmann keeps the last value silently; a
   // repeated "dt" is almost always an editing slip, so it is an error here.
   std::vector<std::set<std::string>> open_objects;
@@ -256,6 +305,12 @@ void apply_overrides(json &scene, const std::vector<std::string> &sets, std::vec
     }
     // JSON when it parses (numbers, true, [1,2], {"k":1}), else the text as a string.
     json value;
+    if (json_nesting_past(text, kMaxJsonDepth) != std::string::npos) {
+      issues.push_back({path, "",
+                        "--set: the value nests arrays and objects deeper than " +
+                            std::to_string(kMaxJsonDepth) + " levels"});
+      continue;
+    }
     try {
       value = json::parse(text);
     } catch (const json::parse_error &) {
@@ -281,6 +336,52 @@ Scene load_scene(const std::string &path, const std::vector<std::string> &sets, 
   return load_scene_json(scene, path, registry, std::move(issues));
 }
 
+void load_plugin_folders(const std::vector<std::string> &dirs, bool override_builtin,
+                         const std::string &where, PluginRegistry &registry, std::vector<Issue> &issues,
+                         std::vector<Issue> &warnings) {
+  namespace fs = std::filesystem;
+  const std::vector<std::string> trusted = PluginRegistry::default_search_paths();
+  registry.load_directories(trusted);
+  auto same_folder = [](const std::string &a, const std::string &b) {
+    std::error_code ec;
+    return fs::equivalent(a, b, ec) && !ec;
+  };
+  std::vector<std::string> untrusted;
+  std::vector<std::size_t> index;  // of each untrusted folder in `dirs`
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    if (std::any_of(trusted.begin(), trusted.end(), [&](const auto &t) { return same_folder(dirs[i], t); }))
+      continue;  // a trusted folder named again: loaded above
+    untrusted.push_back(dirs[i]);
+    index.push_back(i);
+  }
+  if (untrusted.empty()) return;
+  auto at = [&](std::size_t k) { return "plugins.search_paths[" + std::to_string(index[k]) + "]"; };
+  if (!PluginRegistry::scene_plugins_allowed()) {
+    for (std::size_t k = 0; k < untrusted.size(); ++k)
+      issues.push_back({at(k), json(untrusted[k]).dump(),
+                        where + " names a plugin folder, and a plugin is code that runs with your rights: "
+                                "it is loaded only with --allow-scene-plugins (or list the folder in "
+                                "WETBED_PLUGIN_PATH)"});
+    return;
+  }
+  const std::size_t before = registry.conflicts().size();
+  for (std::size_t k = 0; k < untrusted.size(); ++k) {
+    registry.load_untrusted_directories({untrusted[k]}, override_builtin);
+    std::vector<std::string> names;
+    for (const LoadedModel *m : registry.models())
+      if (!m->trusted && m->library_path.rfind(fs::weakly_canonical(untrusted[k]).string() + "/", 0) == 0)
+        names.push_back(std::string(m->desc->name) + "@" + m->desc->version);
+    warnings.push_back({at(k), json(untrusted[k]).dump(),
+                        "plugin code loaded from " + where + "'s folder (--allow-scene-plugins): " +
+                            (names.empty() ? std::string("no models") : detail::join(names, ", "))});
+  }
+  for (std::size_t c = before; c < registry.conflicts().size(); ++c)
+    issues.push_back({"plugins.search_paths", "",
+                      registry.conflicts()[c].path + ": " + registry.conflicts()[c].reason +
+                          ": a scene's plugin may not replace a trusted model silently; set "
+                          "plugins.override_builtin: true to let it"});
+}
+
 Scene load_scene_json(json &scene, const std::string &origin, PluginRegistry &registry,
                       std::vector<Issue> issues) {
   namespace fs = std::filesystem;
@@ -288,6 +389,7 @@ Scene load_scene_json(json &scene, const std::string &origin, PluginRegistry &re
   // resolved scene (written beside the outputs) still points at them. Wrong types are
   // left for validation to report.
   std::vector<std::string> dirs;
+  bool override_builtin = false;
   const fs::path folder = fs::absolute(fs::path(origin)).parent_path();
   if (scene.is_object() && scene.contains("plugins") && scene["plugins"].is_object()) {
     json &plugins = scene["plugins"];
@@ -299,10 +401,13 @@ Scene load_scene_json(json &scene, const std::string &origin, PluginRegistry &re
         p = dir.string();
         dirs.push_back(dir.string());
       }
+    override_builtin = plugins.value("override_builtin", json(false)) == json(true);
   }
-  for (auto &d : PluginRegistry::default_search_paths()) dirs.push_back(d);
-  registry.load_directories(dirs);
-  return detail::resolve_with(scene, registry, std::move(issues));
+  std::vector<Issue> warnings;
+  load_plugin_folders(dirs, override_builtin, "the scene", registry, issues, warnings);
+  Scene s = detail::resolve_with(scene, registry, std::move(issues));
+  s.warnings.insert(s.warnings.begin(), warnings.begin(), warnings.end());
+  return s;
 }
 
 }  // namespace wetbed

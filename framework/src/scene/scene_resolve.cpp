@@ -40,7 +40,7 @@ const std::vector<Key> kRootKeys = {
     {"time", true},           {"gravity"},     {"neighbour"},   {"materials", true},
     {"particles", true},      {"walls"},       {"body_forces"}, {"effects", true},
     {"checkpoint"},           {"fluid"}};
-const std::vector<Key> kPluginsKeys = {{"search_paths"}};
+const std::vector<Key> kPluginsKeys = {{"search_paths"}, {"override_builtin"}};
 const std::vector<Key> kRegionKeys = {{"lo", true}, {"hi", true}};
 const std::vector<Key> kTimeKeys = {{"dt", true}, {"end", true}, {"allow_unstable"}};
 const std::vector<Key> kNeighbourKeys = {{"skin"}, {"sort_every"}};
@@ -105,6 +105,9 @@ std::array<double, 3> lattice_sites(const Region &r, double d, double spacing, d
   return n;
 }
 
+// The most steps a scene may ask for (time.end / time.dt).
+constexpr double kMaxSteps = 1e12;
+
 class Resolver {
  public:
   Resolver(const PluginRegistry &registry, std::vector<Issue> &issues)
@@ -147,6 +150,7 @@ class Resolver {
         else
           s_.plugin_search_paths.push_back(e.get<std::string>());
       }
+    if (auto b = c_.boolean(p, "override_builtin")) s_.plugin_override_builtin = *b;
   }
 
   void domain(const Obj &o) {
@@ -163,8 +167,20 @@ class Resolver {
     if (dt) s_.dt = *dt;
     if (end) s_.end = *end;
     if (auto a = c_.boolean(t, "allow_unstable")) s_.allow_unstable = *a;
+    // a subnormal step loses precision in every product with it, and a step count past
+    // kMaxSteps is no run (it would not end, and steps counted in 64 bits overflow)
+    if (dt && *dt < std::numeric_limits<double>::min()) {
+      c_.error(t.at("dt"), t.get("dt"),
+               "must be at least " + num_text(std::numeric_limits<double>::min()) +
+                   " s (the smallest normal double)");
+      return;
+    }
     if (dt && end && *end < *dt)
       c_.error(t.at("end"), t.get("end"), "must be >= time.dt (" + num_text(*dt) + " s)");
+    else if (dt && end && !(*end / *dt <= kMaxSteps))
+      c_.error(t.at("end"), t.get("end"),
+               "time.end / time.dt = " + num_text(*end / *dt) + " steps; at most " + num_text(kMaxSteps) +
+                   " steps: lower time.end or raise time.dt (" + num_text(*dt) + " s)");
   }
 
   void neighbour(const Obj &o) {
@@ -787,6 +803,7 @@ json resolved_json(const Scene &s) {
   j["schema_version"] = s.schema_version;
   j["description"] = s.description;
   j["plugins"] = {{"search_paths", s.plugin_search_paths}};
+  if (s.plugin_override_builtin) j["plugins"]["override_builtin"] = true;
   j["domain"] = region_json(s.domain);
   j["time"] = {{"dt", s.dt}, {"end", s.end}, {"allow_unstable", s.allow_unstable}};
   j["gravity"] = vec_json(s.gravity);
@@ -814,6 +831,8 @@ json resolved_json(const Scene &s) {
     models.push_back({{"path", m.path},
                       {"model", m.name + "@" + (m.model->desc->version ? m.model->desc->version : "")},
                       {"library", m.model->library_path}});
+    // code the user let a scene bring (--allow-scene-plugins)
+    if (!m.model->trusted) models.back()["from_scene_folder"] = true;
   };
   json contact = json::object();
   if (s.contact_normal) contact["normal"] = model_json(*s.contact_normal, false);
@@ -867,6 +886,8 @@ Scene resolve_with(const json &scene, const PluginRegistry &registry, std::vecto
   Resolver r(registry, issues);
   Scene s = r.run(scene);
   detail::check_wet_scene(scene, s, issues);  // plausibility: errors to issues, warnings to s
+  // before anything is allocated for it (insertion, lists, grid)
+  if (issues.empty()) detail::check_memory(s, issues, detail::available_memory_bytes());
   if (!issues.empty()) throw InputError(std::move(issues));
   s.resolved = resolved_json(s);
   return s;
