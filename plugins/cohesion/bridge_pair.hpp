@@ -305,29 +305,16 @@ class BridgeModel {
     static const double kNoHistory[kChunk] = {};  // no history: no x*_ref ("none")
     const double *ref = b.hist ? b.hist + p0 * b.hist_stride : kNoHistory;
     const std::size_t ref_stride = b.hist ? b.hist_stride : 1;
-    film_ends<Wall>(n, b.dt, b.bridge_volume + p0, b.gap + p0, b.vn + p0, b.rad_i + p0, b.rad_j + p0,
-                    b.r_eff + p0, li, lj, ref, ref_stride, b.rupture_distance + p0, c.h_end, c.act, c.ref);
+    // one loop per rule, as in rupture_distances
+    const auto loop = bp_.rupture == Rupture::lian ? &BridgeModel::film_ends<Wall, Rupture::lian>
+                                                   : &BridgeModel::film_ends<Wall, Rupture::willett>;
+    (this->*loop)(n, b.dt, b.bridge_volume + p0, b.gap + p0, b.vn + p0, b.rad_i + p0, b.rad_j + p0,
+                  b.r_eff + p0, li, lj, ref, ref_stride, b.rupture_distance + p0, c.h_end, c.act, c.ref);
   }
   // (the columns as __restrict parameters, which GCC honours, unlike __restrict locals:
   // the loop vectorises)
-  template <bool Wall>
-  WB_BRIDGE_CLONES void film_ends(std::size_t n, double dt, const double *__restrict vol,
-                                  const double *__restrict gap, const double *__restrict vn,
-                                  const double *__restrict ri, const double *__restrict rj,
-                                  const double *__restrict r_eff, const double *__restrict li,
-                                  const double *__restrict lj, const double *__restrict ref_in,
-                                  std::size_t ref_stride, double *__restrict Sc, double *__restrict h_end,
-                                  std::uint32_t *__restrict act, double *__restrict ref) const {
-    // one loop per rule, as in rupture_distances
-    if (bp_.rupture == Rupture::lian)
-      film_ends<Wall, Rupture::lian>(n, dt, vol, gap, vn, ri, rj, r_eff, li, lj, ref_in, ref_stride, Sc,
-                                     h_end, act, ref);
-    else
-      film_ends<Wall, Rupture::willett>(n, dt, vol, gap, vn, ri, rj, r_eff, li, lj, ref_in, ref_stride, Sc,
-                                        h_end, act, ref);
-  }
   template <bool Wall, Rupture Rule>
-  WB_BRIDGE_INLINE void film_ends(std::size_t n, double dt, const double *__restrict vol,
+  WB_BRIDGE_CLONES void film_ends(std::size_t n, double dt, const double *__restrict vol,
                                   const double *__restrict gap, const double *__restrict vn,
                                   const double *__restrict ri, const double *__restrict rj,
                                   const double *__restrict r_eff, const double *__restrict li,

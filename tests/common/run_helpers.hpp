@@ -47,6 +47,15 @@ inline fs::path fresh_dir(const std::string &tag) {
   return d;
 }
 
+// A scene written to fresh_dir(tag)/scene.json (the folder of that tag emptied first).
+inline fs::path write_scene(const std::string &tag, const nlohmann::json &scene) {
+  const fs::path dir = fresh_dir(tag);
+  fs::create_directories(dir);
+  const fs::path path = dir / "scene.json";
+  std::ofstream(path) << scene.dump(2);
+  return path;
+}
+
 // Single-quotes one shell word.
 inline std::string shell_quote(const std::string &s) {
   std::string q = "'";

@@ -19,14 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path write_scene(const std::string &tag, const json &j) {
-  const auto dir = wbtest::fresh_dir(tag);
-  fs::create_directories(dir);
-  const auto path = dir / "scene.json";
-  std::ofstream(path) << j.dump(2);
-  return path;
-}
-
 // Two glass spheres overlapping by 0.1 mm at t = 0 (in contact from the first force
 // evaluation), pushed apart by nan_after's spring, which turns NaN at call `after`.
 json nan_scene(int after) {
@@ -45,8 +37,8 @@ json nan_scene(int after) {
 
 TEST(FailureExits, NonFiniteForceExitsThreeNamingStageModelParticlesAndStep) {
   constexpr int kAfter = 25;
-  const auto r = wbtest::run_scene(write_scene("nan_scene", nan_scene(kAfter)).string(), "nan_run", {},
-                                   {"--allow-scene-plugins"});
+  const auto r = wbtest::run_scene(wbtest::write_scene("nan_scene", nan_scene(kAfter)).string(), "nan_run",
+                                   {}, {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("contact.normal"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("nan_after"), std::string::npos) << r.output;
@@ -70,8 +62,8 @@ TEST(FailureExits, NonFiniteForceExitsThreeNamingStageModelParticlesAndStep) {
 
 // Without the poison the same scene completes: the exit 3 above is the NaN's doing.
 TEST(FailureExits, SameSceneWithoutNaNCompletes) {
-  const auto r = wbtest::run_scene(write_scene("nan_scene_ok", nan_scene(1000000)).string(), "nan_ok", {},
-                                   {"--allow-scene-plugins"});
+  const auto r = wbtest::run_scene(wbtest::write_scene("nan_scene_ok", nan_scene(1000000)).string(), "nan_ok",
+                                   {}, {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(r.dir / "summary.json"));
   EXPECT_FALSE(fs::exists(r.dir / "failure.json"));
@@ -83,7 +75,7 @@ TEST(FailureExits, InvalidSceneExitsTwoListingEveryIssue) {
   j["neighbour"] = {{"skn", 1e-4}};              // unknown key, did you mean skin
   j["particles"][0]["material"] = "glas";        // unknown material, did you mean glass
   j["effects"]["contact"]["normal"]["kk"] = 10;  // unknown model parameter
-  const auto r = wbtest::run_scene(write_scene("invalid_scene", j).string(), "invalid_run", {},
+  const auto r = wbtest::run_scene(wbtest::write_scene("invalid_scene", j).string(), "invalid_run", {},
                                    {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("4 problems"), std::string::npos) << r.output;
@@ -198,8 +190,8 @@ TEST(FailureExits, MissingOrBrokenPluginLibraryExitsTwoSayingWhy) {
   std::ofstream(dir / "broken" / "libwetbed_acme.so") << "not an ELF file";
   j["plugins"]["search_paths"] = {(dir / "no_such_folder").string(), (dir / "broken").string()};
   j["effects"]["contact"]["normal"] = {{"model", "acme_linear_elastic"}, {"k", 1000}};
-  const auto r = wbtest::run_scene(write_scene("missing_plugin_scene", j).string(), "missing_plugin_run", {},
-                                   {"--allow-scene-plugins"});
+  const auto r = wbtest::run_scene(wbtest::write_scene("missing_plugin_scene", j).string(),
+                                   "missing_plugin_run", {}, {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   for (const char *what : {"effects.contact.normal.model", "acme_linear_elastic", "no_such_folder",
                            "folder not found", "libwetbed_acme.so"})
@@ -213,7 +205,7 @@ TEST(FailureExits, MoreParticlesThanTheRegionHoldsExitsTwo) {
   json j = nan_scene(10);
   j["particles"] = {{{"material", "glass"}, {"insert", "random_pack"}, {"count", 5000}},
                     {{"material", "glass"}, {"insert", "lattice"}, {"count", 400}, {"spacing", 3.1e-3}}};
-  const auto r = wbtest::run_scene(write_scene("too_many_scene", j).string(), "too_many_run", {},
+  const auto r = wbtest::run_scene(wbtest::write_scene("too_many_scene", j).string(), "too_many_run", {},
                                    {"--allow-scene-plugins"});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("particles[0].count"), std::string::npos) << r.output;

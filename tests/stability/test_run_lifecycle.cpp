@@ -50,14 +50,6 @@ json quiet_pair(double end, double checkpoint_every = 0, bool energy = true) {
   return j;
 }
 
-fs::path write_scene(const std::string &tag, const json &j) {
-  const auto dir = wbtest::fresh_dir(tag);
-  fs::create_directories(dir);
-  const auto path = dir / "scene.json";
-  std::ofstream(path) << j.dump(2);
-  return path;
-}
-
 std::vector<std::string> run_args(const fs::path &scene, const fs::path &out,
                                   const std::vector<std::string> &extra = {}) {
   std::vector<std::string> a{"run", scene.string(), "--out", out.string(), "--quiet", "--threads", "1"};
@@ -133,15 +125,15 @@ void expect_no_temp_files(const fs::path &dir) {
 // holder's PID; the running run's files stay its own; once the holder is dead (kill -9:
 // the kernel drops its lock) the folder can be resumed.
 TEST(RunLifecycle, FolderInUseIsRefusedNamingTheHolderUntilItsProcessEnds) {
-  const auto scene = write_scene("lock_scene", quiet_pair(1e3, 1e-3));
+  const auto scene = wbtest::write_scene("lock_scene", quiet_pair(1e3, 1e-3));
   const auto dir = wbtest::fresh_dir("lock_run");
   Background a(run_args(scene, dir), dir.string() + ".log");
   ASSERT_TRUE(a.wait_for(dir / "checkpoints" / ckpt::file_name(1000)))
       << wbtest::read_text(dir.string() + ".log");
   const std::string resolved = wbtest::read_text(dir / "resolved.json");
 
-  const auto second =
-      wbtest::run_wetbed(run_args(write_scene("lock_scene2", quiet_pair(2e-3)), dir, {"--overwrite"}));
+  const auto second = wbtest::run_wetbed(
+      run_args(wbtest::write_scene("lock_scene2", quiet_pair(2e-3)), dir, {"--overwrite"}));
   EXPECT_EQ(second.exit_code, 4) << second.output;
   for (const std::string &what : {dir.string(), std::string("in use"), "PID " + std::to_string(a.pid)})
     EXPECT_NE(second.output.find(what), std::string::npos) << "missing '" << what << "':\n" << second.output;
@@ -170,12 +162,12 @@ TEST(RunLifecycle, FolderInUseIsRefusedNamingTheHolderUntilItsProcessEnds) {
 TEST(RunLifecycle, OverwriteRemovesTheEarlierRunsCheckpointsAndOutputs) {
   const auto dir = wbtest::fresh_dir("overwrite_ckpt");
   const auto old_run =
-      wbtest::run_wetbed(run_args(write_scene("overwrite_old", quiet_pair(0.02, 2e-3)), dir));
+      wbtest::run_wetbed(run_args(wbtest::write_scene("overwrite_old", quiet_pair(0.02, 2e-3)), dir));
   ASSERT_EQ(old_run.exit_code, 0) << old_run.output;
   ASSERT_EQ(checkpoint_names(dir).size(), 3u);
   ASSERT_TRUE(fs::exists(dir / "energy.csv"));
   // a shorter scene without the energy series, killed during its second checkpoint write
-  const auto new_scene = write_scene("overwrite_new", quiet_pair(0.01, 2e-3, false));
+  const auto new_scene = wbtest::write_scene("overwrite_new", quiet_pair(0.01, 2e-3, false));
   const auto killed =
       wbtest::run_wetbed(run_args(new_scene, dir, {"--overwrite"}), "WETBED_FAULT_CHECKPOINT_KILL=2");
   ASSERT_EQ(killed.exit_code, 137) << killed.output;
@@ -198,7 +190,7 @@ TEST(RunLifecycle, OverwriteRemovesTheEarlierRunsCheckpointsAndOutputs) {
 // summary.json claiming completion. Now the summary comes last: failure.json, no summary.
 TEST(RunLifecycle, FailureWhilePublishingLeavesFailureJsonAndNoSummary) {
   const auto dir = wbtest::fresh_dir("publish_fail");
-  const auto r = wbtest::run_wetbed(run_args(write_scene("publish_scene", quiet_pair(2e-3)), dir),
+  const auto r = wbtest::run_wetbed(run_args(wbtest::write_scene("publish_scene", quiet_pair(2e-3)), dir),
                                     "WETBED_FAULT_PUBLISH=1");
   EXPECT_EQ(r.exit_code, 4) << r.output;
   EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
@@ -218,7 +210,7 @@ TEST(RunLifecycle, FailureWhilePublishingLeavesFailureJsonAndNoSummary) {
 TEST(RunLifecycle, FullDiskAtTheLastStepLeavesNoSummary) {
   json j = quiet_pair(2e-3);
   j["effects"]["analysis"][0]["every"] = 1e-5;  // time series larger than the summary
-  const auto scene = write_scene("full_last_scene", j);
+  const auto scene = wbtest::write_scene("full_last_scene", j);
   const auto clean = wbtest::fresh_dir("full_last_clean");
   ASSERT_EQ(wbtest::run_wetbed(run_args(scene, clean)).exit_code, 0);
   const auto size = [&](const char *f) { return static_cast<long long>(fs::file_size(clean / f)); };
@@ -246,7 +238,8 @@ TEST(RunLifecycle, PlantedSymbolicLinksAreReplacedNeverFollowed) {
   fs::create_symlink(victims / "series", dir / "trajectory.csv.partial");
   fs::create_symlink(victims / "log", dir / "wetbed.log");
   fs::create_symlink(victims / "folder", dir / "checkpoints");
-  const auto r = wbtest::run_wetbed(run_args(write_scene("links_scene", quiet_pair(2e-3, 1e-3)), dir));
+  const auto r =
+      wbtest::run_wetbed(run_args(wbtest::write_scene("links_scene", quiet_pair(2e-3, 1e-3)), dir));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char *v : {"series", "log", "ckpt"})
     EXPECT_EQ(wbtest::read_text(victims / v), std::string("precious ") + v + "\n") << v << " was overwritten";
@@ -263,7 +256,7 @@ TEST(RunLifecycle, PlantedSymbolicLinksAreReplacedNeverFollowed) {
 // failure.json, an empty log). Now the run ends after the current step: a checkpoint of
 // that step, failure.json saying so, the log, exit 128 + signal; --resume continues.
 TEST(RunLifecycle, SignalsEndTheRunAfterAStepWithACheckpointAndFailureJson) {
-  const auto scene = write_scene("signal_scene", quiet_pair(1e3, 1e6));  // no checkpoint due
+  const auto scene = wbtest::write_scene("signal_scene", quiet_pair(1e3, 1e6));  // no checkpoint due
   const auto dir = wbtest::fresh_dir("signal_run");
   std::uint64_t first_step = 0;
   for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
@@ -302,7 +295,7 @@ TEST(RunLifecycle, SignalsEndTheRunAfterAStepWithACheckpointAndFailureJson) {
 // start in the log.
 TEST(RunLifecycle, LogIsOnDiskAsTheRunGoes) {
   const auto dir = wbtest::fresh_dir("log_kill");
-  const auto r = wbtest::run_wetbed(run_args(write_scene("log_scene", quiet_pair(0.01, 2e-3)), dir),
+  const auto r = wbtest::run_wetbed(run_args(wbtest::write_scene("log_scene", quiet_pair(0.01, 2e-3)), dir),
                                     "WETBED_FAULT_CHECKPOINT_KILL=1");
   ASSERT_EQ(r.exit_code, 137) << r.output;
   const std::string log = wbtest::read_text(dir / "wetbed.log");
@@ -314,7 +307,7 @@ TEST(RunLifecycle, LogIsOnDiskAsTheRunGoes) {
 // so the corrected rerun was refused until --overwrite. Now nothing is created (a folder
 // that existed keeps exactly what it held), and the rerun needs no --overwrite.
 TEST(RunLifecycle, RunRefusedAtStartUpLeavesNoFolder) {
-  const auto scene = write_scene("refused_scene", quiet_pair(2e-3));
+  const auto scene = wbtest::write_scene("refused_scene", quiet_pair(2e-3));
   const auto dir = wbtest::fresh_dir("refused_run") / "deeper";
   const auto refused = wbtest::run_wetbed(run_args(scene, dir, {"--set", "time.dt=1e-4"}));
   ASSERT_EQ(refused.exit_code, 2) << refused.output;

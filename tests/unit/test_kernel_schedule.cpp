@@ -26,17 +26,9 @@ json falling_sphere() {
         {"analysis", {{{"model", "trajectory"}, {"every", 0.005}, {"ids", {0}}}}}}}};
 }
 
-std::filesystem::path write_scene(const std::string &tag, const json &j) {
-  const auto dir = wbtest::fresh_dir(tag);
-  std::filesystem::create_directories(dir);
-  const auto path = dir / "scene.json";
-  std::ofstream(path) << j.dump(2);
-  return path;
-}
-
 TEST(KernelSchedule, StepCountAndFreeFall) {
   const auto r =
-      wbtest::run_scene(write_scene("schedule_scene", falling_sphere()).string(), "schedule_run", {});
+      wbtest::run_scene(wbtest::write_scene("schedule_scene", falling_sphere()).string(), "schedule_run", {});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = wbtest::read_json(r.dir / "summary.json");
   EXPECT_EQ(s.at("steps").get<long long>(), 15000);
@@ -55,8 +47,8 @@ TEST(KernelSchedule, StepCountAndFreeFall) {
 // which drifted by n eps t and once put 8 of 121 samples of settling_bed.json one step
 // late), and a sample is taken on the step nearest its scheduled time.
 TEST(KernelSchedule, SamplesOnTheirGrid) {
-  const auto r =
-      wbtest::run_scene(write_scene("schedule_scene2", falling_sphere()).string(), "schedule_run2", {});
+  const auto r = wbtest::run_scene(wbtest::write_scene("schedule_scene2", falling_sphere()).string(),
+                                   "schedule_run2", {});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto tr = wbtest::read_trajectory(r.dir / "trajectory.csv").at(0);
   EXPECT_EQ(tr.size(), 61u) << "t = 0, 0.005, ..., 0.3";

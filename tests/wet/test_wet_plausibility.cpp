@@ -153,18 +153,11 @@ TEST(WetPlausibility, MinGapThatCostsMostOfTheContactForceWarns) {
   EXPECT_EQ(warnings_of(s), "");
 }
 
-fs::path write_scene(const json &s, const std::string &tag) {
-  const fs::path dir = wbtest::fresh_dir(tag);
-  fs::create_directories(dir);
-  std::ofstream(dir / "scene.json") << s.dump(2);
-  return dir / "scene.json";
-}
-
 TEST(WetPlausibility, CheckAndRunShowTheWarningErrorsExitWithThePath) {
   json s = bead_pair();
   s["effects"]["cohesion"]["surface_tension"] = 1.5;
   s["time"]["end"] = 1e-5;
-  const fs::path scene = write_scene(s, "plausibility_check");
+  const fs::path scene = wbtest::write_scene("plausibility_check", s);
   const auto c = wbtest::run_wetbed({"check", scene.string()});
   EXPECT_EQ(c.exit_code, 0) << c.output;
   EXPECT_TRUE(has(c.output, "[warning] effects.cohesion.surface_tension:")) << c.output;
@@ -177,7 +170,7 @@ TEST(WetPlausibility, CheckAndRunShowTheWarningErrorsExitWithThePath) {
   EXPECT_TRUE(has(text, "effects.cohesion.surface_tension:")) << text;
 
   s["effects"]["cohesion"]["surface_tension"] = 72;
-  const auto e = wbtest::run_wetbed({"check", write_scene(s, "plausibility_error").string()});
+  const auto e = wbtest::run_wetbed({"check", wbtest::write_scene("plausibility_error", s).string()});
   EXPECT_NE(e.exit_code, 0) << e.output;
   EXPECT_TRUE(has(e.output, "effects.cohesion.surface_tension:")) << e.output;
   EXPECT_TRUE(has(e.output, "(got 72)")) << e.output;
