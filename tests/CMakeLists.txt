@@ -67,8 +67,8 @@ add_test(NAME docs.citations_resolve
 set_tests_properties(docs.citations_resolve PROPERTIES LABELS unit TIMEOUT 120)
 
 # The scene keys agree three ways: configs/schema/README.md's tables, scene.schema.json and the
-# parser's key tables (framework/src/scene/); the schema accepts every shipped scene and
-# rejects wrong ones (tools/check_schema_docs.py, needs python3-jsonschema).
+# parser's key tables (framework/src/scene/); the schema accepts every shipped scene (and every
+# variant of the shipped studies) and rejects wrong ones (tools/check_schema_docs.py, needs python3-jsonschema).
 add_test(NAME docs.schema_keys
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_schema_docs.py --root ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.schema_keys PROPERTIES LABELS unit TIMEOUT 60)

@@ -19,9 +19,12 @@ It checks, and reports one line per problem:
    no parser table has, is a problem, and so is a key table this tool does not know where
    to put (a new table needs a line in TABLES below);
 4. validation: every shipped scene (configs/**.json and examples/**.json except
-   configs/schema and study files, those with a `scene` key) is valid against the schema,
-   and scenes made wrong on purpose (an unknown key, a value of the wrong type, an unknown
-   key in a nested object) are not.
+   configs/schema) is valid against the schema, and so is every scene a shipped study file
+   (one with a `scene` key) makes: its base scene with the study's set/unset and each
+   variant's, each level of a sweep, each combination of a product (the overrides applied
+   as `wetbed study` does: unset, then set in natural order, an index equal to an array's
+   length appends); scenes made wrong on purpose (an unknown key, a value of the wrong
+   type, a key of another insert mode, an unknown key in a nested object) are not.
 
 Path notation (README, and the paths printed): `a.b` a key of an object, `a[]` the elements
 of an array, `materials.<name>` a member of a named map, `fluid.boundaries.<face>` any of
@@ -201,7 +204,113 @@ def parser_keys(root, problems):
 
 
 # ---- validation ---------------------------------------------------------------------------
-def shipped_scenes(root):
+def path_steps(path):
+    """'a.b[0].c' -> [('a', False), ('b', False), ('0', True), ('c', False)] (True: bracketed)."""
+    steps = []
+    for m in re.finditer(r"\[(\d+)\]|([^.\[\]]+)", path):
+        steps.append((m.group(1), True) if m.group(1) is not None else (m.group(2), False))
+    return steps
+
+
+def set_path(scene, path, value):
+    """As --set (framework/src/scene/scene.cpp): missing keys are created, an index equal to
+    the array's length appends; raises ValueError where --set reports an error."""
+    node, steps = scene, path_steps(path)
+    for k, (key, bracket) in enumerate(steps):
+        last = k == len(steps) - 1
+        if isinstance(node, list) and key.isdigit():
+            i = int(key)
+            if i == len(node):
+                node.append(None)
+            if i >= len(node):
+                raise ValueError(f"--set {path}: index {i} past the end")
+            if last:
+                node[i] = value
+            else:
+                if node[i] is None:
+                    node[i] = {}
+                node = node[i]
+            continue
+        if bracket or not isinstance(node, dict):
+            raise ValueError(f"--set {path}: not an array / not an object at {key}")
+        if last:
+            node[key] = value
+        else:
+            if node.get(key) is None:
+                node[key] = {}
+            node = node[key]
+
+
+def unset_path(scene, path):
+    node, steps = scene, path_steps(path)
+    for key, _ in steps[:-1]:
+        node = node[int(key)] if isinstance(node, list) else node[key]
+    key = steps[-1][0]
+    del node[int(key) if isinstance(node, list) else key]
+
+
+def natural_key(s):
+    return [(0, int(x), "") if x.isdigit() else (1, 0, x) for x in re.findall(r"\d+|\D+", s)]
+
+
+def overrides(o):
+    """The (unset, set) of a study, variant or level object; set as (path, value) pairs."""
+    sets = []
+    s = o.get("set", {})
+    if isinstance(s, dict):
+        sets = [(k, s[k]) for k in sorted(s, key=natural_key)]
+    else:
+        for e in s:
+            path, text = e.split("=", 1)
+            try:
+                sets.append((path, json.loads(text)))
+            except ValueError:
+                sets.append((path, text))
+    return list(o.get("unset", [])), sets
+
+
+def axis_levels(study, key):
+    """The axes of "sweep" or "product": per axis a list of (label, (unset, set))."""
+    v = study.get(key)
+    if v is None:
+        return []
+    if isinstance(v, dict):  # shorthand {"scene.path": [values]}
+        return [[(str(x), ([], [(p, x)])) for x in vals] for p, vals in v.items()]
+    axes = []
+    for a in v:
+        if "values" in a:
+            axes.append([(str(x), ([], [(a["path"], x)])) for x in a["values"]])
+        else:
+            axes.append([(lv["name"], overrides(lv)) for lv in a["levels"]])
+    return axes
+
+
+def study_scenes(study_file, study):
+    """Every scene a study makes, as (label, scene)."""
+    with open(os.path.join(os.path.dirname(study_file), study["scene"]), encoding="utf-8") as fh:
+        base = json.load(fh)
+    common = overrides(study)
+    variants = [(v["name"], [overrides(v)]) for v in study.get("variants", [])]
+    for axis in axis_levels(study, "sweep"):
+        variants += [(label, [ov]) for label, ov in axis]
+    combos = [("", [])]
+    for axis in axis_levels(study, "product"):
+        combos = [(c + "/" + label, ovs + [ov]) for c, ovs in combos for label, ov in axis]
+    if len(combos) > 1 or combos[0][1]:
+        variants += combos
+    if not variants:
+        variants = [("base", [])]
+    for label, ovs in variants:
+        scene = json.loads(json.dumps(base))
+        for unset, sets in [common] + ovs:
+            for p in unset:
+                unset_path(scene, p)
+            for p, x in sets:
+                set_path(scene, p, json.loads(json.dumps(x)))
+        yield label, scene
+
+
+def shipped_scenes(root, problems):
     files = sorted(glob.glob(os.path.join(root, "configs/**/*.json"), recursive=True) +
                    glob.glob(os.path.join(root, "examples/**/*.json"), recursive=True))
     for f in files:
@@ -211,6 +320,11 @@ def shipped_scenes(root):
         with open(f, encoding="utf-8") as fh:
             j = json.load(fh)
         if isinstance(j, dict) and "scene" in j:  # a study: a base scene and overrides
+            try:
+                for label, scene in study_scenes(f, j):
+                    yield f"{rel} (variant {label})", scene
+            except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
+                problems.append(f"{rel}: cannot make the study's scenes: {e}")
             continue
         yield rel, j
 
@@ -219,7 +333,7 @@ def check_validation(root, schema, problems):
     import jsonschema  # Debian: python3-jsonschema
     jsonschema.Draft202012Validator.check_schema(schema)
     v = jsonschema.Draft202012Validator(schema)
-    scenes = list(shipped_scenes(root))
+    scenes = list(shipped_scenes(root, problems))
     if not scenes:
         problems.append("no shipped scene found under configs/ and examples/")
     fluid_scene = None
