@@ -330,7 +330,12 @@ def shipped_scenes(root, problems):
 
 
 def check_validation(root, schema, problems):
-    import jsonschema  # Debian: python3-jsonschema
+    try:
+        import jsonschema
+    except ImportError:
+        problems.append("the python3 jsonschema module is missing (Debian: apt-get install python3-jsonschema; "
+                        "tools/setup.sh installs it from tools/debian-packages.txt)")
+        return 0
     jsonschema.Draft202012Validator.check_schema(schema)
     v = jsonschema.Draft202012Validator(schema)
     scenes = list(shipped_scenes(root, problems))
