@@ -132,3 +132,15 @@ TEST(InputLimits, JsonNestingScanSkipsStringsAndEscapes) {
   EXPECT_EQ(wetbed::json_nesting_past("[[[1]]]", 2), 2u);
   EXPECT_EQ(wetbed::json_nesting_past("[\"[[[\\\"[[[\"]", 1), std::string::npos);
 }
+
+// `check` prints what each set inserts, a lattice's count included (known only once it
+// is filled): the column-collapse demo's lattice and a listed pair added to it.
+TEST(InputLimits, CheckPrintsTheParticleCountOfEverySet) {
+  const auto r = check("configs/demo/column_collapse.json",
+                       {"particles[1]={\"material\":\"glass\",\"insert\":\"list\",\"positions\":"
+                        "[[0.1,0.01,0.1],[0.11,0.01,0.1]]}"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "2 particle set(s), 2002 particles")) << r.output;
+  EXPECT_TRUE(contains(r.output, "particles[0]: 2000 particles (lattice, glass)")) << r.output;
+  EXPECT_TRUE(contains(r.output, "particles[1]: 2 particles (list, glass)")) << r.output;
+}

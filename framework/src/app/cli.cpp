@@ -231,16 +231,20 @@ int cmd_check(const Args &a) {
   PluginRegistry reg;
   Scene s = load_scene(a.positional[0], a.sets, reg);
   for (const Issue &w : s.warnings) spdlog::warn("{}", w.str());
-  preflight(s);  // every start-up check of `run`
+  const std::vector<std::size_t> per_set = preflight(s);  // every start-up check of `run`
   if (a.print) {
     std::cout << s.resolved.dump(2) << "\n";
   } else {
     std::size_t n = 0;
-    for (const auto &ps : s.particles)
-      n += ps.insert == ParticleSet::Insert::List ? ps.positions.size() : ps.count;
-    std::cout << "ok: " << a.positional[0] << " — " << s.particles.size() << " particle set(s)"
-              << (n ? ", " + std::to_string(n) + " particles" : std::string()) << ", dt = " << s.dt
-              << " s, end = " << s.end << " s\n";
+    for (const std::size_t c : per_set) n += c;
+    std::cout << "ok: " << a.positional[0] << " — " << s.particles.size() << " particle set(s), " << n
+              << " particles, dt = " << s.dt << " s, end = " << s.end << " s\n";
+    // what each set inserted (a lattice's count is known only once it is filled)
+    static const char *const kInsert[] = {"random_pack", "lattice", "list"};
+    for (std::size_t k = 0; k < per_set.size(); ++k)
+      std::cout << "  particles[" << k << "]: " << per_set[k] << " particles ("
+                << kInsert[static_cast<int>(s.particles[k].insert)] << ", " << s.particles[k].material
+                << ")\n";
     for (const auto &m : s.resolved.value("models", nlohmann::json::array()))
       std::cout << "  " << m.value("path", "") << ": " << m.value("model", "") << "\n";
   }

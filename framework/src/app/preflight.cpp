@@ -4,14 +4,19 @@
 
 #include <wetbed/kernel/simulation.hpp>
 
+#include <cstdint>
+
 namespace wetbed {
 
-void preflight(const Scene &scene) {
+std::vector<std::size_t> preflight(const Scene &scene) {
   RunOptions opt;
   opt.threads = 1;  // the checks do not depend on the thread count
   opt.progress = false;
   const Simulation sim(scene, nullptr, opt);
-  (void)sim;
+  std::vector<std::size_t> per_set(scene.particles.size(), 0);
+  for (const std::int32_t k : sim.particles().set)
+    if (k >= 0 && static_cast<std::size_t>(k) < per_set.size()) ++per_set[static_cast<std::size_t>(k)];
+  return per_set;
 }
 
 }  // namespace wetbed
