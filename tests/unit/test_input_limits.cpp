@@ -144,3 +144,12 @@ TEST(InputLimits, CheckPrintsTheParticleCountOfEverySet) {
   EXPECT_TRUE(contains(r.output, "particles[0]: 2000 particles (lattice, glass)")) << r.output;
   EXPECT_TRUE(contains(r.output, "particles[1]: 2 particles (list, glass)")) << r.output;
 }
+
+// Two particles at one point have no contact normal: refused at start-up naming both
+// (before: check said ok and the run stopped at its first step on a NaN force).
+TEST(InputLimits, CoincidentParticlesAreRefusedNamingBoth) {
+  const auto r = check("configs/demo/column_collapse.json",
+                       {"particles[1]={\"material\":\"glass\",\"insert\":\"list\",\"positions\":"
+                        "[[0.1,0.01,0.1],[0.12,0.01,0.1],[0.1,0.01,0.1]]}"});
+  expect_refused(r, {"particles[1].positions[2]", "particles[1].positions[0]", "may not coincide"});
+}

@@ -5,9 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
+#include <tuple>
 #include <unordered_map>
+#include <vector>
 
 namespace wetbed {
 
@@ -179,6 +182,32 @@ struct SetInsertion {
   }
 };
 
+// Two particles at the same position have no contact normal (the pair's forces would be
+// NaN at the first step): refused at start-up, naming both (list positions may be
+// anything; the packings never place two at one point).
+void refuse_coincident(const Scene &scene, const ParticleStore &p, std::size_t from,
+                       const std::vector<std::size_t> &first) {
+  std::vector<std::uint32_t> order;
+  for (std::size_t i = from; i < p.size(); ++i) order.push_back(static_cast<std::uint32_t>(i));
+  auto key = [&](std::uint32_t i) { return std::tuple(p.x[i], p.y[i], p.z[i]); };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  auto where = [&](std::uint32_t i) {
+    const std::size_t s = static_cast<std::size_t>(p.set[i]);
+    const std::string set = "particles[" + std::to_string(s) + "]";
+    return scene.particles[s].insert == ParticleSet::Insert::List
+               ? set + ".positions[" + std::to_string(i - first[s]) + "]"
+               : set + " (particle " + std::to_string(i - first[s]) + ")";
+  };
+  for (std::size_t k = 1; k < order.size(); ++k)
+    if (key(order[k - 1]) == key(order[k])) {
+      const std::uint32_t a = std::min(order[k - 1], order[k]), b = std::max(order[k - 1], order[k]);
+      char at[96];
+      std::snprintf(at, sizeof at, "(%.9g, %.9g, %.9g)", p.x[a], p.y[a], p.z[a]);
+      throw InputError(where(b) + ": at the same position " + at + " as " + where(a) +
+                       "; two particles may not coincide (their contact has no normal)");
+    }
+}
+
 }  // namespace
 
 void insert_particles(const Scene &scene, const std::vector<PlaneWall> &walls, ParticleStore &p) {
@@ -190,7 +219,10 @@ void insert_particles(const Scene &scene, const std::vector<PlaneWall> &walls, P
   if (rmax <= 0) return;
   OverlapGrid grid(scene.domain, 2 * rmax);
   std::uint64_t next_id = p.size();
+  const std::size_t before = p.size();
+  std::vector<std::size_t> first(scene.particles.size());  // each set's first particle
   for (std::size_t s = 0; s < scene.particles.size(); ++s) {
+    first[s] = p.size();
     const ParticleSet &set = scene.particles[s];
     const Material &mat = material_of(scene, set.material);
     SetInsertion ins{set,
@@ -214,6 +246,7 @@ void insert_particles(const Scene &scene, const std::vector<PlaneWall> &walls, P
         break;
     }
   }
+  refuse_coincident(scene, p, before, first);
 }
 
 }  // namespace wetbed

@@ -23,7 +23,6 @@
 #include <cstdint>
 #include <exception>
 #include <fstream>
-#include <iterator>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,7 +74,11 @@ std::string read_headers(const std::string &path, Elf &e) {
            std::to_string(kMaxPluginFileBytes >> 20) + " MiB)";
   std::ifstream f(path, std::ios::binary);
   if (!f) return "cannot open file";
-  e.d.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  // in one read, not byte by byte through a stream iterator: a library with debug
+  // information runs to 100 MB (the sanitizer build's), and every run inspects each one
+  e.d.resize(static_cast<std::size_t>(bytes));
+  f.read(reinterpret_cast<char *>(e.d.data()), static_cast<std::streamsize>(bytes));
+  e.d.resize(static_cast<std::size_t>(f.gcount()));  // a file that shrank since its size was read
   const std::vector<unsigned char> &d = e.d;
   const std::uint64_t size = d.size();
   if (size < 64 || d[0] != 0x7f || d[1] != 'E' || d[2] != 'L' || d[3] != 'F') return "not an ELF file";
