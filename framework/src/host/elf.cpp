@@ -18,13 +18,18 @@
 #include <boost/dll/library_info.hpp>
 #include <boost/filesystem.hpp>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace wetbed::host {
@@ -174,7 +179,37 @@ std::string inspect_elf(const std::string &path, std::vector<std::string> &secti
 
 }  // namespace
 
+namespace {
+
+std::string inspect_uncached(const std::string &file);
+
+}  // namespace
+
+// The verdict depends only on the file's bytes: kept per file identity (device, inode,
+// size, modification time), so that a process that builds several registries (the
+// checkpoint fuzzer, one per input) reads each library once.
 std::string inspect_plugin_file(const std::string &file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) return inspect_uncached(file);  // its own message
+  const auto id =
+      std::make_tuple(static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino),
+                      static_cast<std::int64_t>(st.st_size), static_cast<std::int64_t>(st.st_mtim.tv_sec),
+                      static_cast<std::int64_t>(st.st_mtim.tv_nsec));
+  static std::mutex mutex;
+  static std::map<decltype(id), std::string> verdicts;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = verdicts.find(id); it != verdicts.end()) return it->second;
+  }
+  std::string verdict = inspect_uncached(file);
+  const std::lock_guard<std::mutex> lock(mutex);
+  verdicts.emplace(id, verdict);
+  return verdict;
+}
+
+namespace {
+
+std::string inspect_uncached(const std::string &file) {
   std::vector<std::string> syms;
   try {
     if (auto r = inspect_elf(file, syms); !r.empty()) return r;
@@ -195,5 +230,7 @@ std::string inspect_plugin_file(const std::string &file) {
     return "no ABI stamp '" WB_STAMP_ALIAS "' in section '" WB_SECTION "' (found: " + found + ")";
   return "";
 }
+
+}  // namespace
 
 }  // namespace wetbed::host
