@@ -324,9 +324,7 @@ class BridgeModel {
     const double h_min = bp_.lub.min_gap, k = 1.0 / (4.0 * kPi), theta = bp_.theta;
     for (std::size_t q = 0; q < n; ++q) {
       const bool bridge = vol[q] > 0.0;
-      // a stand-in volume for pairs without a bridge keeps the cube root off zero
-      const double root = cbrt_positive(bridge ? vol[q] : 1.0);
-      const double S_c = rupture_distance(Rule, theta, shape<Wall>(ri[q], rj[q], r_eff[q]).R, root);
+      const double S_c = lane_rupture_distance<Wall, Rule>(theta, vol[q], ri[q], rj[q], r_eff[q]);
       Sc[q] = bridge ? S_c : Sc[q];  // written for bridges only (a blend, no branch)
       double onset = k * li[q] / (ri[q] * ri[q]);
       if constexpr (!Wall) onset += k * lj[q] / (rj[q] * rj[q]);
@@ -456,9 +454,7 @@ class BridgeModel {
     unsigned all_act = 1;
     for (std::size_t p = 0; p < n; ++p) {
       const bool bridge = vol[p] > 0.0;
-      // a stand-in volume for pairs without a bridge keeps the cube root off zero
-      const double root = cbrt_positive(bridge ? vol[p] : 1.0);
-      const double Sc = rupture_distance(Rule, theta, shape<Wall>(ri[p], rj[p], r_eff[p]).R, root);
+      const double Sc = lane_rupture_distance<Wall, Rule>(theta, vol[p], ri[p], rj[p], r_eff[p]);
       out[p] = bridge ? Sc : out[p];  // written for bridges only (a blend, no branch)
       all_act &= static_cast<unsigned>(bridge) & static_cast<unsigned>(!(gap[p] > Sc));
     }
@@ -631,6 +627,16 @@ class BridgeModel {
       f.gap[k] = ok ? st.gap : f.xf[k];
       f.general[k] = static_cast<std::uint32_t>(!ok);
     }
+  }
+
+  // One lane's rupture distance, for the vectorised loops (film_ends, rupture_distances):
+  // a pair without a bridge (vol 0) gets a stand-in volume that keeps the cube root off
+  // zero; its value is not used.
+  template <bool Wall, Rupture Rule>
+  WB_BRIDGE_INLINE static double lane_rupture_distance(double theta, double vol, double ri, double rj,
+                                                       double r_eff) {
+    const double root = cbrt_positive(vol > 0.0 ? vol : 1.0);
+    return rupture_distance(Rule, theta, shape<Wall>(ri, rj, r_eff).R, root);
   }
 
   template <bool Wall>
